@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(amlfc VERSION 0.1.0 LANGUAGES CXX)
+
+# amlfc: adaptive Mamdani-like fuzzy control of a single-wheel vehicle.
+# core (header-only, freestanding) <- src (host library) <- app (the amlfc command line).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AMLFC_BUILD_TESTS "Build the tests" ON)
+option(AMLFC_BUILD_BENCH "Build the benchmarks" OFF)
+
+set(AMLFC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast)
+
+# --- core: header-only, no heap, no exceptions, no I/O -------------------------------------
+add_library(amlfc_core INTERFACE)
+target_include_directories(amlfc_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(amlfc_core INTERFACE cxx_std_20)
+
+# --- host library: file formats and everything that may allocate or throw ------------------
+file(GLOB_RECURSE AMLFC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(amlfc_host STATIC ${AMLFC_HOST_SOURCES})
+target_include_directories(amlfc_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(amlfc_host PUBLIC amlfc_core)
+target_compile_options(amlfc_host PRIVATE ${AMLFC_WARNINGS})
+
+# --- the command line ------------------------------------------------------------------------
+find_package(CLI11 CONFIG REQUIRED)
+file(GLOB AMLFC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+add_executable(amlfc ${AMLFC_APP_SOURCES})
+target_link_libraries(amlfc PRIVATE amlfc_host CLI11::CLI11)
+target_compile_options(amlfc PRIVATE ${AMLFC_WARNINGS})
+
+# fuzzylite (Debian libfuzzylite-dev) is the oracle of the tests and the benchmarks only.
+find_path(FUZZYLITE_INCLUDE_DIR fl/Headers.h)
+find_library(FUZZYLITE_LIBRARY NAMES fuzzylite)
+
+if(AMLFC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AMLFC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,88 @@
+#pragma once
+/// The invariants of an adapted Gaussian bank (SPEC section 4) and the projection that restores
+/// them: means strictly increasing with a minimum gap inside [mean_lo, mean_hi], widths in
+/// [width_min, width_max], everything finite.
+
+#include "amlfc/core/fuzzy_system.hpp"
+
+namespace amlfc::core {
+
+/// Bounds of one input's sets, in that input's unit (deg or deg/s).
+template <typename T> struct SetBounds {
+  T min_gap = T(0);   // smallest distance between neighbouring means, > 0
+  T mean_lo = T(0);   // smallest allowed first mean
+  T mean_hi = T(0);   // largest allowed last mean
+  T width_min = T(0); // > 0
+  T width_max = T(0); // >= width_min
+};
+
+/// Whether N means can fit: (N - 1) gaps between mean_lo and mean_hi.
+template <typename T> constexpr bool feasible(const SetBounds<T>& b, std::size_t n) {
+  return std::isfinite(b.min_gap) && std::isfinite(b.mean_lo) && std::isfinite(b.mean_hi) &&
+         std::isfinite(b.width_min) && std::isfinite(b.width_max) && b.min_gap > T(0) && b.width_min > T(0) &&
+         b.width_max >= b.width_min && b.mean_hi - b.mean_lo >= T(n - 1) * b.min_gap;
+}
+
+/// Whether a bank already satisfies the bounds (and is finite).
+template <typename T, std::size_t N> inline bool satisfies(const GaussianBank<T, N>& g, const SetBounds<T>& b) {
+  if (!(g.mean[0] >= b.mean_lo) || !(g.mean[N - 1] <= b.mean_hi)) return false;
+  for (std::size_t k = 0; k < N; ++k) {
+    if (!(g.width[k] >= b.width_min && g.width[k] <= b.width_max)) return false;
+    if (k > 0 && !(g.mean[k] - g.mean[k - 1] >= b.min_gap)) return false;
+  }
+  return true;
+}
+
+/// Replaces each non-finite mean or width by its nominal value.
+template <typename T, std::size_t N> inline void restore_non_finite(GaussianBank<T, N>& g, const GaussianBank<T, N>& nominal) {
+  for (std::size_t k = 0; k < N; ++k) {
+    if (!std::isfinite(g.mean[k])) g.mean[k] = nominal.mean[k];
+    if (!std::isfinite(g.width[k])) g.width[k] = nominal.width[k];
+  }
+}
+
+/// Projects a finite bank onto the bounds; returns whether anything moved. Widths are clamped.
+/// Means get the Euclidean projection onto {m_0 >= lo, m_{N-1} <= hi, m_{k+1} - m_k >= gap}:
+/// with z_k = m_k - k gap that set is {z non-decreasing, lo <= z <= hi - (N-1) gap}, whose
+/// projection is isotonic regression (pool adjacent violators) followed by a clamp. A mean set to
+/// 0 among -5..5 thus moves back between its neighbours instead of dragging them along.
+/// Precondition: feasible(b, N).
+template <typename T, std::size_t N> inline bool project(GaussianBank<T, N>& g, const SetBounds<T>& b) {
+  bool moved = false;
+  for (std::size_t k = 0; k < N; ++k) {
+    const T w = detail::clamp(g.width[k], b.width_min, b.width_max);
+    moved = moved || w != g.width[k];
+    g.width[k] = w;
+  }
+  bool ordered = g.mean[0] >= b.mean_lo && g.mean[N - 1] <= b.mean_hi;
+  for (std::size_t k = 1; k < N && ordered; ++k) ordered = g.mean[k] - g.mean[k - 1] >= b.min_gap;
+  if (ordered) return moved;
+
+  // Pool adjacent violators on z; each block holds its mean value and its length.
+  std::array<T, N> value{};
+  std::array<std::size_t, N> count{};
+  std::size_t blocks = 0;
+  for (std::size_t k = 0; k < N; ++k) {
+    value[blocks] = g.mean[k] - T(k) * b.min_gap;
+    count[blocks] = 1;
+    ++blocks;
+    while (blocks > 1 && value[blocks - 2] > value[blocks - 1]) {
+      const std::size_t n = count[blocks - 2] + count[blocks - 1];
+      value[blocks - 2] = (value[blocks - 2] * T(count[blocks - 2]) + value[blocks - 1] * T(count[blocks - 1])) / T(n);
+      count[blocks - 2] = n;
+      --blocks;
+    }
+  }
+  const T z_hi = b.mean_hi - T(N - 1) * b.min_gap;
+  std::size_t k = 0;
+  for (std::size_t blk = 0; blk < blocks; ++blk)
+    for (std::size_t c = 0; c < count[blk]; ++c, ++k)
+      g.mean[k] = detail::clamp(value[blk], b.mean_lo, z_hi) + T(k) * b.min_gap;
+  // Rounding in z + k gap can leave a gap a few ulps short; nudge forward, never past mean_hi.
+  for (std::size_t j = 1; j < N; ++j)
+    if (g.mean[j] - g.mean[j - 1] < b.min_gap) g.mean[j] = g.mean[j - 1] + b.min_gap;
+  if (g.mean[N - 1] > b.mean_hi) g.mean[N - 1] = b.mean_hi;
+  return true;
+}
+
+} // namespace amlfc::core

@@ -1,0 +1,116 @@
+#pragma once
+/// MATLAB .fis files (the subset of SPEC section 9) and FuzzyLite Language .fll export, host-only.
+///
+/// Supported subset: [System] Type='sugeno', two inputs, one output, AndMethod='prod',
+/// DefuzzMethod='wtaver' (OrMethod, ImpMethod and AggMethod are accepted but unused: rules are
+/// AND-only and outputs constant); inputs with 2..kMaxSets 'gaussmf' sets [sigma c]; an output with
+/// 'constant' sets [z]; rules in index form "i j, k (w) : 1" with 1 <= i, j, k, 0 <= w <= 1.
+/// Anything else is refused with a FisError naming the file, the line and the reason.
+///
+/// Semantics: an input is clamped into its Range, then U is the weighted average of the rule
+/// consequents with product firing strengths (eq. 4). Rules that share a cell (i, j) add up.
+
+#include <cstddef>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "amlfc/core/fuzzy_system.hpp"
+
+namespace amlfc::fis {
+
+/// The most sets an imported input may have (the built-in controller keeps its compile-time 5 x 5).
+inline constexpr std::size_t kMaxSets = 9;
+inline constexpr std::size_t kMinSets = 2;
+
+/// A parse or validation error: `what()` is "FILE:LINE: MESSAGE" (line 0: the file as a whole).
+class FisError : public std::runtime_error {
+public:
+  FisError(std::string file, int line, std::string message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& message() const { return message_; }
+
+private:
+  std::string file_;
+  int line_;
+  std::string message_;
+};
+
+struct GaussMf {
+  std::string name;
+  double sigma = 1; // MATLAB gaussmf [sigma c]: exp(-(x - c)^2 / (2 sigma^2)); v = sigma * sqrt(2)
+  double center = 0;
+};
+
+struct ConstantMf {
+  std::string name;
+  double value = 0;
+};
+
+struct Input {
+  std::string name;
+  double range_lo = 0, range_hi = 1;
+  std::vector<GaussMf> mfs;
+};
+
+struct Output {
+  std::string name;
+  double range_lo = -1, range_hi = 1;
+  std::vector<ConstantMf> mfs;
+};
+
+/// One rule in index form, 1-based as in the file.
+struct Rule {
+  int e_set = 1;  // set of input 1
+  int de_set = 1; // set of input 2
+  int out = 1;    // constant of the output
+  double weight = 1;
+};
+
+struct FisModel {
+  std::string name = "amlfc";
+  Input e;  // input 1: E, deg
+  Input de; // input 2: DE, deg/s
+  Output u;
+  std::vector<Rule> rules;
+};
+
+/// Parses .fis text; `file` names it in errors. Throws FisError.
+FisModel parse_fis(std::string_view text, const std::string& file);
+/// Reads and parses a file. Throws FisError (line 0 when it cannot be read).
+FisModel read_fis(const std::string& path);
+
+/// MATLAB .fis text of a model (Version=2.0; reads back with parse_fis, MATLAB's readfis and
+/// fuzzylite's FisImporter to the same U).
+std::string write_fis(const FisModel& m);
+/// FuzzyLite Language text: the same system, inputs with lock-range (the clamp), Gaussian terms
+/// with standard deviation sigma, Constant output terms, WeightedAverage TakagiSugeno,
+/// AlgebraicProduct conjunction.
+std::string write_fll(const FisModel& m);
+
+/// The model of a built-in 5 x 5 system: Range = [smallest mean, largest mean] so that the
+/// file's clamp is Algorithm 3's; names NB NS ZO PS PB; one rule per cell with its weight.
+FisModel to_model(const core::FuzzySystem<double, 5, 5>& s, const std::string& name = "amlfc");
+
+/// Result of evaluating a model.
+struct Evaluation {
+  core::Status status = core::Status::ok;
+  double u = 0;
+};
+
+/// A model compiled for evaluation: the core's fixed-size system for its set counts.
+class Evaluator {
+public:
+  explicit Evaluator(const FisModel& m); // throws FisError if the model is outside the subset
+  /// U at (e, de) after clamping into the Ranges; path as in core::evaluate.
+  Evaluation operator()(double e, double de, core::Path path = core::Path::full_grid) const;
+
+private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_; // immutable once built, so copies may share it
+};
+
+} // namespace amlfc::fis

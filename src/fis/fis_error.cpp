@@ -1,0 +1,9 @@
+#include "fis/fis.hpp"
+
+namespace amlfc::fis {
+
+FisError::FisError(std::string file, int line, std::string message)
+    : std::runtime_error(file + ":" + std::to_string(line) + ": " + message), file_(std::move(file)), line_(line),
+      message_(std::move(message)) {}
+
+} // namespace amlfc::fis
