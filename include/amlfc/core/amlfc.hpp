@@ -11,11 +11,14 @@ namespace amlfc::core {
 template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct AmlfcParams {
   FuzzySystem<T, NE, NDE> initial{}; // starting sets and rule table; also the repair values
   Path path = Path::full_grid;       // which U is adapted (the gradient is exact for that path)
-  T tau_p_s = T(0.05);     // [s] p_e = e + tau_p * de (eq. 9); the paper's literal form is 1 s
+  T tau_p_s = T(0.5);      // [s] p_e = e + tau_p * de (eq. 9); the paper's literal form is 1 s.
+                           // 0.5 by measurement (docs/CONTROLLER.md): below 0.1 p_e ignores the
+                           // damping and the adaptation destabilises the loop
   T eta_m = T(1);          // [-] Theorem 1 numerator for the means, (0, 2); paper 1
   T eta_v = T(1);          // [-] the same for the widths, (0, 2)
   T beta_init = T(0.02);   // [-] initial beta_m and beta_v (paper section IV)
-  T beta_max = T(50);      // [-] cap on a rate when ||Q|| -> 0, > 0
+  T beta_max = T(0.05);    // [-] cap on a rate, > 0. 0.05 by measurement (docs/CONTROLLER.md):
+                           // larger caps lower the RMSE by chattering, and past 5 the loop falls
   T adj_deg = T(0.1);      // [deg] rates are not recomputed while |p_e| < adj (Algorithm 5)
   SetBounds<T> e_bounds{};  // [deg] invariants of the E sets
   SetBounds<T> de_bounds{}; // [deg/s] invariants of the DE sets

@@ -257,7 +257,11 @@ inline Inference<T, NE, NDE> evaluate_unclamped(const FuzzySystem<T, NE, NDE>& s
 template <typename T, std::size_t NE, std::size_t NDE>
 inline Inference<T, NE, NDE> evaluate(const FuzzySystem<T, NE, NDE>& s, T e_deg, T de_dps,
                                       Path path = Path::full_grid) {
-  // NaN fails both comparisons of the clamp and stays NaN, so evaluate_unclamped still sees it.
+  if (!std::isfinite(e_deg) || !std::isfinite(de_dps)) { // before the clamp, which would hide +-inf
+    Inference<T, NE, NDE> inf;
+    inf.status = Status::non_finite_input;
+    return inf;
+  }
   return evaluate_unclamped(s, detail::clamp(e_deg, s.e.mean[0], s.e.mean[NE - 1]),
                             detail::clamp(de_dps, s.de.mean[0], s.de.mean[NDE - 1]), path);
 }

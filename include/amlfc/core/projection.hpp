@@ -23,12 +23,21 @@ template <typename T> constexpr bool feasible(const SetBounds<T>& b, std::size_t
          b.width_max >= b.width_min && b.mean_hi - b.mean_lo >= T(n - 1) * b.min_gap;
 }
 
+namespace detail {
+/// Neighbouring means a < b at least `gap` apart, up to the rounding of a + gap (8 ulps of the
+/// larger magnitude): the projection computes b as a + gap and cannot promise the last ulp.
+template <typename T> inline bool gap_ok(T a, T b, T gap) {
+  const T mag = (a < T(0) ? -a : a) > (b < T(0) ? -b : b) ? (a < T(0) ? -a : a) : (b < T(0) ? -b : b);
+  return b - a >= gap - T(8) * std::numeric_limits<T>::epsilon() * (mag > gap ? mag : gap);
+}
+} // namespace detail
+
 /// Whether a bank already satisfies the bounds (and is finite).
 template <typename T, std::size_t N> inline bool satisfies(const GaussianBank<T, N>& g, const SetBounds<T>& b) {
   if (!(g.mean[0] >= b.mean_lo) || !(g.mean[N - 1] <= b.mean_hi)) return false;
   for (std::size_t k = 0; k < N; ++k) {
     if (!(g.width[k] >= b.width_min && g.width[k] <= b.width_max)) return false;
-    if (k > 0 && !(g.mean[k] - g.mean[k - 1] >= b.min_gap)) return false;
+    if (k > 0 && !detail::gap_ok(g.mean[k - 1], g.mean[k], b.min_gap)) return false;
   }
   return true;
 }
@@ -55,7 +64,7 @@ template <typename T, std::size_t N> inline bool project(GaussianBank<T, N>& g, 
     g.width[k] = w;
   }
   bool ordered = g.mean[0] >= b.mean_lo && g.mean[N - 1] <= b.mean_hi;
-  for (std::size_t k = 1; k < N && ordered; ++k) ordered = g.mean[k] - g.mean[k - 1] >= b.min_gap;
+  for (std::size_t k = 1; k < N && ordered; ++k) ordered = detail::gap_ok(g.mean[k - 1], g.mean[k], b.min_gap);
   if (ordered) return moved;
 
   // Pool adjacent violators on z; each block holds its mean value and its length.
@@ -78,9 +87,7 @@ template <typename T, std::size_t N> inline bool project(GaussianBank<T, N>& g, 
   for (std::size_t blk = 0; blk < blocks; ++blk)
     for (std::size_t c = 0; c < count[blk]; ++c, ++k)
       g.mean[k] = detail::clamp(value[blk], b.mean_lo, z_hi) + T(k) * b.min_gap;
-  // Rounding in z + k gap can leave a gap a few ulps short; nudge forward, never past mean_hi.
-  for (std::size_t j = 1; j < N; ++j)
-    if (g.mean[j] - g.mean[j - 1] < b.min_gap) g.mean[j] = g.mean[j - 1] + b.min_gap;
+  // z_hi + (N-1) gap may round an ulp past mean_hi.
   if (g.mean[N - 1] > b.mean_hi) g.mean[N - 1] = b.mean_hi;
   return true;
 }
