@@ -1,0 +1,197 @@
+// The amlfc binary, run as a user runs it: output, exit codes, messages, no partial files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <fl/Headers.h>
+
+#include "amlfc/core/fuzzy_system.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("amlfc_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+    const std::string cmd = std::string("'") + AMLFC_BINARY + "' " + args + " >'" + out.string() + "' 2>'" +
+                            err.string() + "' </dev/null";
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+  fs::path file(const std::string& name, const std::string& text = "") const {
+    const fs::path p = dir_ / name;
+    if (!text.empty()) std::ofstream(p) << text;
+    return p;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, HelpDescribesEveryCommandWithUnits) {
+  const auto root = run("--help");
+  EXPECT_EQ(root.code, 0);
+  EXPECT_NE(root.out.find("fis"), std::string::npos);
+  EXPECT_NE(root.out.find("[deg]"), std::string::npos);
+  for (const char* sub : {"fis export", "fis eval", "fis convert", "demo"}) {
+    const auto r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_FALSE(r.out.empty()) << sub;
+  }
+  EXPECT_NE(run("fis eval --help").out.find("[deg/s]"), std::string::npos);
+}
+
+TEST_F(Cli, ExportedFileEvaluatesToTheCoreValue) {
+  const auto f = file("default.fis");
+  ASSERT_EQ(run("fis export --out '" + f.string() + "'").code, 0);
+  for (auto [e, de] : {std::pair{1.0, 5.0}, {-2.2, 13.0}, {7.0, -30.0}}) {
+    char args[128];
+    std::snprintf(args, sizeof args, " --e %.17g --de %.17g", e, de);
+    const auto from_file = run("fis eval '" + f.string() + "'" + args);
+    const auto builtin = run(std::string("fis eval") + args);
+    ASSERT_EQ(from_file.code, 0) << from_file.err;
+    EXPECT_EQ(from_file.out, builtin.out);
+    EXPECT_NEAR(std::stod(from_file.out), amlfc::core::evaluate(amlfc::core::default_system<double>(), e, de).u, 1e-15);
+  }
+}
+
+TEST_F(Cli, CsvEvaluationPrintsFullPrecisionWithOrWithoutHeader) {
+  const auto with = file("with.csv", "e,de\n1,5\n-3.5,2\n\n0.25,-40\n");
+  const auto without = file("without.csv", "1,5\n-3.5,2\n0.25,-40\n");
+  const auto a = run("fis eval --csv '" + with.string() + "'");
+  const auto b = run("fis eval --csv '" + without.string() + "'");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  std::istringstream lines(a.out);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "e,de,u");
+  const auto sys = amlfc::core::default_system<double>();
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    double e, de, u;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &e, &de, &u), 3) << line;
+    EXPECT_EQ(u, amlfc::core::evaluate(sys, e, de).u) << line; // %.17g round-trips exactly
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+}
+
+TEST_F(Cli, BadCsvRowNamesFileAndLineAndWritesNothing) {
+  const auto in = file("bad.csv", "e,de\n1,2\n3,abc\n");
+  const auto out = dir_ / "out.csv";
+  const auto r = run("fis eval --csv '" + in.string() + "' --out '" + out.string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(in.string() + ":3:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("abc"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(r.out, "");
+  const auto wrong = file("wrong.csv", "1,2,3\n");
+  EXPECT_EQ(run("fis eval --csv '" + wrong.string() + "'").code, 2);
+}
+
+TEST_F(Cli, ConvertedFllEvaluatesTheSameInFuzzylite) {
+  const auto fis = file("default.fis");
+  const auto fll = dir_ / "default.fll";
+  ASSERT_EQ(run("fis export --out '" + fis.string() + "'").code, 0);
+  ASSERT_EQ(run("fis convert '" + fis.string() + "' --to fll --out '" + fll.string() + "'").code, 0);
+  fl::fuzzylite::setMachEps(1e-300);
+  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(slurp(fll)));
+  const auto sys = amlfc::core::default_system<double>();
+  for (double e = -7; e <= 7; e += 0.7)
+    for (double de = -28; de <= 28; de += 3.1) {
+      engine->getInputVariable(0)->setValue(e);
+      engine->getInputVariable(1)->setValue(de);
+      engine->process();
+      EXPECT_NEAR(engine->getOutputVariable(0)->getValue(), amlfc::core::evaluate(sys, e, de).u, 1e-9);
+    }
+}
+
+TEST_F(Cli, UsageErrorsExitWithCode2) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("no-such-command").code, 2);
+  EXPECT_EQ(run("fis eval --e 1").code, 2);
+  EXPECT_EQ(run("fis eval").code, 2);
+  const auto nan = run("fis eval --e nan --de 0");
+  EXPECT_EQ(nan.code, 2);
+  EXPECT_NE(nan.err.find("not a finite number"), std::string::npos);
+  EXPECT_EQ(run("fis export --format xml").code, 2);
+}
+
+TEST_F(Cli, UnwritableOutputAndMissingInputAreClearErrors) {
+  const auto r = run("fis export --out /nonexistent-dir/x.fis");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/nonexistent-dir/x.fis"), std::string::npos);
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos);
+  const auto m = run("fis eval /nonexistent-dir/x.fis --e 0 --de 0");
+  EXPECT_EQ(m.code, 2);
+  EXPECT_NE(m.err.find("/nonexistent-dir/x.fis"), std::string::npos);
+}
+
+TEST_F(Cli, FailedWriteLeavesNoTemporaryFileBehind) {
+  // The target is a directory: the final rename fails even for root, after the data was written.
+  const auto target = dir_ / "taken.fis";
+  fs::create_directories(target);
+  file("taken.fis/inside", "keep me\n");
+  const auto r = run("fis export --out '" + target.string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(target / "inside"), "keep me\n");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) entries += e.path().filename().string().rfind("taken.fis.tmp", 0) == 0;
+  EXPECT_EQ(entries, 0) << "a temporary file was left behind";
+}
+
+/// Every malformed .fis of the corpus: exit code 2, the file and line of its "% expect:" header
+/// in the message, the expected phrase, and nothing on standard output.
+TEST_F(Cli, EveryBadFisFileIsRefusedWithItsExpectedMessage) {
+  const fs::path bad = fs::path(AMLFC_TEST_DATA_DIR) / "bad" / "fis";
+  ASSERT_TRUE(fs::exists(bad));
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(bad)) {
+    if (entry.path().extension() != ".fis") continue;
+    ++files;
+    std::ifstream in(entry.path());
+    std::string first;
+    std::getline(in, first);
+    int line = -1;
+    char phrase[512] = {0};
+    ASSERT_EQ(std::sscanf(first.c_str(), "%% expect: line %d: %511[^\n]", &line, phrase), 2)
+        << entry.path() << " lacks '% expect: line N: phrase'";
+    const auto r = run("fis eval '" + entry.path().string() + "' --e 0 --de 0");
+    EXPECT_EQ(r.code, 2) << entry.path();
+    const std::string where = line > 0 ? entry.path().string() + ":" + std::to_string(line) + ":" : entry.path().string() + ":";
+    EXPECT_NE(r.err.find(where), std::string::npos) << entry.path() << "\n" << r.err;
+    EXPECT_NE(r.err.find(phrase), std::string::npos) << entry.path() << "\nexpected: " << phrase << "\ngot: " << r.err;
+    EXPECT_EQ(r.out, "") << entry.path();
+  }
+  EXPECT_GE(files, 15);
+}
+
+} // namespace
