@@ -1,6 +1,7 @@
 // The controllers closed around the small linearised pendulum of linear_pendulum.hpp.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <vector>
 
 #include "amlfc/core/amlfc.hpp"
@@ -86,6 +87,56 @@ TEST(ClosedLoop, FloatAndDoubleAgreeOnTheSameInputSequence) {
       EXPECT_LE(worst, 2e-4) << "theta0 " << theta0 << " seed " << seed;
       EXPECT_NEAR(run_amlfc<float>(theta0, seed).rmse_deg, run_amlfc<double>(theta0, seed).rmse_deg, 1e-5);
     }
+  }
+}
+
+} // namespace
+} // namespace amlfc::core
+
+namespace amlfc::core {
+namespace {
+
+/// The measurement behind the defaults tau_p = 0.5 s and beta_max = 0.05 (docs/CONTROLLER.md).
+/// Not run by ctest (it takes ~20 s); run it with
+///   build/tests/core_closed_loop_test --gtest_also_run_disabled_tests --gtest_filter='*Sweep*'
+TEST(ClosedLoop, DISABLED_SweepTauPAndBetaMax) {
+  constexpr int kSeeds = 40;
+  for (double theta0 : {0.0, 5.0}) {
+    double fixed = 0;
+    for (int s = 0; s < kSeeds; ++s) fixed += run_fixed(theta0, 100 + s).rmse_deg / kSeeds;
+    std::printf("theta0 %.0f deg: fixed fuzzy RMSE %.4f deg\n", theta0, fixed);
+    std::printf("  tau_p [s]  beta_max  RMSE [deg]  falls  mean |dU| per step\n");
+    for (double tau : {0.05, 0.1, 0.3, 0.5, 1.0})
+      for (double beta_max : {0.02, 0.05, 0.2, 5.0}) {
+        double rmse = 0, du = 0;
+        int falls = 0;
+        for (int s = 0; s < kSeeds; ++s) {
+          auto p = default_amlfc_params<double>();
+          p.tau_p_s = tau;
+          p.beta_max = beta_max;
+          auto st = initial_state(p);
+          double prev = 0, sum_du = 0;
+          int n = 0;
+          const auto r = run_pendulum<double>(
+              [&](double e, double de, bool& valid) {
+                const auto o = step(p, st, e, de);
+                valid = o.valid();
+                sum_du += std::abs(o.u - prev);
+                prev = o.u;
+                ++n;
+                return o.u;
+              },
+              theta0, 100 + s);
+          rmse += r.rmse_deg / kSeeds;
+          du += sum_du / n / kSeeds;
+          falls += r.fell;
+        }
+        std::printf("  %9.2f  %8.2f  %10.4f  %5d  %.4f\n", tau, beta_max, rmse, falls, du);
+        if (tau == 0.5 && beta_max == 0.05) {
+          EXPECT_EQ(falls, 0);
+          EXPECT_LT(rmse, fixed);
+        }
+      }
   }
 }
 

@@ -12,8 +12,8 @@ template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct AmlfcParam
   FuzzySystem<T, NE, NDE> initial{}; // starting sets and rule table; also the repair values
   Path path = Path::full_grid;       // which U is adapted (the gradient is exact for that path)
   T tau_p_s = T(0.5);      // [s] p_e = e + tau_p * de (eq. 9); the paper's literal form is 1 s.
-                           // 0.5 by measurement (docs/CONTROLLER.md): below 0.1 p_e ignores the
-                           // damping and the adaptation destabilises the loop
+                           // 0.5 by measurement (docs/CONTROLLER.md): with a small tau_p, p_e
+                           // ignores the damping and the adaptation chatters, or falls
   T eta_m = T(1);          // [-] Theorem 1 numerator for the means, (0, 2); paper 1
   T eta_v = T(1);          // [-] the same for the widths, (0, 2)
   T beta_init = T(0.02);   // [-] initial beta_m and beta_v (paper section IV)
