@@ -7,8 +7,28 @@
 /// 'constant' sets [z]; rules in index form "i j, k (w) : 1" with 1 <= i, j, k, 0 <= w <= 1.
 /// Anything else is refused with a FisError naming the file, the line and the reason.
 ///
+/// The centers of an input must be strictly increasing, as the core's banks are: a file listing
+/// its MFs in another order is refused with a message saying so, not reordered (reordering would
+/// renumber the MFs that its rules and its reader refer to).
+///
+/// Layout is read tolerantly: blanks around '=', ':' and ',' and inside brackets; blanks or
+/// commas between list items and between rule indices; indices written "1.000" (fuzzylite's
+/// FisExporter); CRLF; a UTF-8 byte order mark; blank lines; whole-line comments starting with
+/// '%' or '#'; sections in any order. Line numbers count every physical line. Keys are
+/// case-sensitive; unknown keys and sections are refused.
+///
 /// Semantics: an input is clamped into its Range, then U is the weighted average of the rule
 /// consequents with product firing strengths (eq. 4). Rules that share a cell (i, j) add up.
+/// A NaN or infinite input gives Status::non_finite_input (the clamp would hide an infinity).
+///
+/// A model built in code is checked like a file: the Evaluator, write_fis and write_fll throw
+/// FisError with line 0 and the model's name as the file; write_fis also refuses a name holding a
+/// quote or a line break. write_fll makes names fuzzylite identifiers, deterministically: every
+/// character outside [A-Za-z0-9_] becomes '_', an empty name "_", a word of fuzzylite's rule
+/// grammar or a hedge (if is and or then with not any very somewhat seldom extremely none) gets
+/// a trailing '_', and a name already taken among the variables, or among one variable's terms,
+/// gets "_2", "_3", ... to_model refuses a system that core::validate refuses, and divides every
+/// weight by the largest when that exceeds 1 (a .fis weight is at most 1; U does not change).
 
 #include <cstddef>
 #include <memory>
