@@ -10,11 +10,13 @@
 namespace amlfc::app {
 
 void add_demo_command(CLI::App& root) {
-  auto* cmd = root.add_subcommand("demo", "The main job on built-in defaults: for now, the default controller's U\n"
-                                          "over a grid of e [deg] x de [deg/s], through its exported .fis file.");
+  auto* cmd =
+      root.add_subcommand("demo", "The main job on built-in defaults: for now, the default controller's U\n"
+                                  "over a grid of e [deg] x de [deg/s], through its exported .fis file.");
   cmd->callback([] {
-    const auto model = fis::parse_fis(fis::write_fis(fis::to_model(core::default_system<double>(), "amlfc_default")),
-                                      "<built-in default .fis>");
+    const auto model =
+        fis::parse_fis(fis::write_fis(fis::to_model(core::default_system<double>(), "amlfc_default")),
+                       "<built-in default .fis>");
     const fis::Evaluator eval(model);
     const double e_deg[] = {-6, -5, -2.5, -1, 0, 1, 2.5, 5, 6};
     const double de_dps[] = {-20, -10, -5, 0, 5, 10, 20};

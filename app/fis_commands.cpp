@@ -25,7 +25,8 @@ fis::FisModel load_model(const std::string& file) {
 
 double parse_option(const std::string& name, const std::string& text) {
   double v = 0;
-  if (!io::parse_finite(text, v)) throw io::InputError("--" + name, 0, "'" + text + "' is not a finite number");
+  if (!io::parse_finite(text, v))
+    throw io::InputError("--" + name, 0, "'" + text + "' is not a finite number");
   return v;
 }
 
@@ -34,9 +35,12 @@ void add_export(CLI::App& fis) {
     std::string out = "-", format, preset = "default";
   };
   auto o = std::make_shared<Opts>();
-  auto* cmd = fis.add_subcommand("export", "Write the built-in controller as a MATLAB .fis (or .fll) file.\n"
-                                           "Inputs e [deg] and de [deg/s], Gaussian sets, Table 1, U in [-1, 1].");
-  cmd->add_option("--out", o->out, "Output file; '-' for standard output")->type_name("FILE")->capture_default_str();
+  auto* cmd =
+      fis.add_subcommand("export", "Write the built-in controller as a MATLAB .fis (or .fll) file.\n"
+                                   "Inputs e [deg] and de [deg/s], Gaussian sets, Table 1, U in [-1, 1].");
+  cmd->add_option("--out", o->out, "Output file; '-' for standard output")
+      ->type_name("FILE")
+      ->capture_default_str();
   cmd->add_option("--format", o->format, "fis or fll (default: from the --out extension, else fis)")
       ->type_name("FORMAT")
       ->check(CLI::IsMember({"fis", "fll"}));
@@ -50,7 +54,8 @@ void add_export(CLI::App& fis) {
         o->preset == "default" ? core::default_system<double>() : core::paper_printed_widths_system<double>();
     const auto model = fis::to_model(sys, o->preset == "default" ? "amlfc_default" : "amlfc_paper_widths");
     std::string format = o->format;
-    if (format.empty()) format = o->out.size() > 4 && o->out.substr(o->out.size() - 4) == ".fll" ? "fll" : "fis";
+    if (format.empty())
+      format = o->out.size() > 4 && o->out.substr(o->out.size() - 4) == ".fll" ? "fll" : "fis";
     io::write_atomic(o->out, format == "fll" ? fis::write_fll(model) : fis::write_fis(model));
   });
 }
@@ -60,23 +65,29 @@ void add_eval(CLI::App& fis) {
     std::string file, e, de, csv, out = "-", path = "grid";
   };
   auto o = std::make_shared<Opts>();
-  auto* cmd = fis.add_subcommand("eval", "Evaluate U of a .fis file (or of the built-in controller) at given inputs.\n"
-                                         "Inputs are clamped into each input's Range first (Algorithm 3, step 1).");
-  cmd->add_option("FILE", o->file, "MATLAB .fis file; omitted: the built-in default controller")->type_name("FILE");
+  auto* cmd = fis.add_subcommand(
+      "eval", "Evaluate U of a .fis file (or of the built-in controller) at given inputs.\n"
+              "Inputs are clamped into each input's Range first (Algorithm 3, step 1).");
+  cmd->add_option("FILE", o->file, "MATLAB .fis file; omitted: the built-in default controller")
+      ->type_name("FILE");
   auto* e = cmd->add_option("--e", o->e, "Angle error e [deg]")->type_name("DEG");
   auto* de = cmd->add_option("--de", o->de, "Angle-error rate de [deg/s]")->type_name("DPS");
-  auto* csv = cmd->add_option("--csv", o->csv, "CSV of rows 'e,de' ([deg], [deg/s]; header optional); prints 'e,de,u'")
-                   ->type_name("FILE");
+  auto* csv = cmd->add_option("--csv", o->csv,
+                              "CSV of rows 'e,de' ([deg], [deg/s]; header optional); prints 'e,de,u'")
+                  ->type_name("FILE");
   e->needs(de);
   de->needs(e);
   csv->excludes(e)->excludes(de);
-  cmd->add_option("--out", o->out, "With --csv: output file; '-' for standard output")->type_name("FILE")->capture_default_str();
+  cmd->add_option("--out", o->out, "With --csv: output file; '-' for standard output")
+      ->type_name("FILE")
+      ->capture_default_str();
   cmd->add_option("--path", o->path, "grid: all rules (eq. 4); cell: Algorithm 3's active 2x2 cell")
       ->type_name("PATH")
       ->check(CLI::IsMember({"grid", "cell"}))
       ->capture_default_str();
   cmd->callback([o] {
-    if (o->csv.empty() && o->e.empty()) throw io::InputError("amlfc fis eval", 0, "give --e DEG --de DPS, or --csv FILE");
+    if (o->csv.empty() && o->e.empty())
+      throw io::InputError("amlfc fis eval", 0, "give --e DEG --de DPS, or --csv FILE");
     const fis::Evaluator eval(load_model(o->file));
     const auto path = o->path == "cell" ? core::Path::active_cell : core::Path::full_grid;
     const std::string name = o->file.empty() ? "built-in controller" : o->file;
@@ -107,10 +118,16 @@ void add_convert(CLI::App& fis) {
     std::string in, to, out = "-";
   };
   auto o = std::make_shared<Opts>();
-  auto* cmd = fis.add_subcommand("convert", "Convert a MATLAB .fis file to FuzzyLite Language (.fll) or back to .fis.");
+  auto* cmd = fis.add_subcommand("convert",
+                                 "Convert a MATLAB .fis file to FuzzyLite Language (.fll) or back to .fis.");
   cmd->add_option("IN", o->in, "MATLAB .fis file")->required()->type_name("FILE");
-  cmd->add_option("--to", o->to, "Target format: fll or fis")->required()->type_name("FORMAT")->check(CLI::IsMember({"fll", "fis"}));
-  cmd->add_option("--out", o->out, "Output file; '-' for standard output")->type_name("FILE")->capture_default_str();
+  cmd->add_option("--to", o->to, "Target format: fll or fis")
+      ->required()
+      ->type_name("FORMAT")
+      ->check(CLI::IsMember({"fll", "fis"}));
+  cmd->add_option("--out", o->out, "Output file; '-' for standard output")
+      ->type_name("FILE")
+      ->capture_default_str();
   cmd->callback([o] {
     const auto model = fis::read_fis(o->in);
     fis::Evaluator check(model); // refuse what we could not evaluate before writing anything
@@ -121,7 +138,8 @@ void add_convert(CLI::App& fis) {
 } // namespace
 
 void add_fis_commands(CLI::App& root) {
-  auto* fis = root.add_subcommand("fis", "Read, write and evaluate fuzzy systems as MATLAB .fis / FuzzyLite .fll files.");
+  auto* fis = root.add_subcommand(
+      "fis", "Read, write and evaluate fuzzy systems as MATLAB .fis / FuzzyLite .fll files.");
   fis->require_subcommand(1);
   add_export(*fis);
   add_eval(*fis);

@@ -14,9 +14,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   amlfc::app::add_fis_commands(app);
   amlfc::app::add_demo_command(app);
-  if (argc > 1 && argv[1][0] != '-' && app.get_subcommands([&](const CLI::App* s) {
-                                       return s->get_name() == argv[1];
-                                     }).empty()) {
+  if (argc > 1 && argv[1][0] != '-' &&
+      app.get_subcommands([&](const CLI::App* s) { return s->get_name() == argv[1]; }).empty()) {
     std::cerr << "amlfc: error: unknown command '" << argv[1] << "' (run 'amlfc --help' for the list)\n";
     return 2;
   }

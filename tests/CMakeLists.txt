@@ -18,7 +18,7 @@ foreach(src ${AMLFC_TEST_SOURCES})
     AMLFC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     AMLFC_BINARY="$<TARGET_FILE:amlfc>")
   add_dependencies(${name} amlfc)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endforeach()
 
 # The core headers compile for the Cortex-M4F target, freestanding (SPEC section 10).

@@ -45,7 +45,8 @@ namespace amlfc::fis {
 inline constexpr std::size_t kMaxSets = 9;
 inline constexpr std::size_t kMinSets = 2;
 
-/// A parse or validation error: `what()` is "FILE:LINE: MESSAGE" (line 0: the file as a whole).
+/// A parse or validation error: `what()` is "FILE:LINE: MESSAGE", or "FILE: MESSAGE" when the
+/// line is 0 (the file as a whole: it cannot be read, or a model built in code).
 class FisError : public std::runtime_error {
 public:
   FisError(std::string file, int line, std::string message);

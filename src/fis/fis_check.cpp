@@ -29,7 +29,7 @@ std::string set_count_problem(std::size_t n) {
          std::to_string(kMaxSets) + " are supported";
 }
 
-std::string gauss_problem(const GaussMf &mf) {
+std::string gauss_problem(const GaussMf& mf) {
   if (!std::isfinite(mf.sigma)) return "sigma " + format_number(mf.sigma) + " is not finite";
   if (!std::isfinite(mf.center)) return "center " + format_number(mf.center) + " is not finite";
   if (!(mf.sigma > 0)) return "sigma must be > 0, got " + format_number(mf.sigma);
@@ -46,15 +46,15 @@ std::string order_problem(int k, double previous_center, double center) {
          ": the centers of an input must be strictly increasing (list its MFs from left to right)";
 }
 
-std::string constant_problem(const ConstantMf &mf) {
+std::string constant_problem(const ConstantMf& mf) {
   if (std::isfinite(mf.value)) return {};
   return "value " + format_number(mf.value) + " is not finite";
 }
 
 namespace {
 
-std::string index_problem(int index, std::size_t n, const std::string &what,
-                          const std::string &zero_meaning) {
+std::string index_problem(int index, std::size_t n, const std::string& what,
+                          const std::string& zero_meaning) {
   if (index == 0) return what + " index 0 (" + zero_meaning + ") is not supported";
   if (index < 0)
     return what + " index " + std::to_string(index) + " (NOT " + std::to_string(-index) +
@@ -66,7 +66,7 @@ std::string index_problem(int index, std::size_t n, const std::string &what,
 
 } // namespace
 
-std::string rule_problem(const Rule &r, std::size_t n_e, std::size_t n_de, std::size_t n_out) {
+std::string rule_problem(const Rule& r, std::size_t n_e, std::size_t n_de, std::size_t n_out) {
   std::string p = index_problem(r.e_set, n_e, input_label(1), "don't care");
   if (p.empty()) p = index_problem(r.de_set, n_de, input_label(2), "don't care");
   if (p.empty()) p = index_problem(r.out, n_out, "output", "no consequent");
@@ -77,7 +77,7 @@ std::string rule_problem(const Rule &r, std::size_t n_e, std::size_t n_de, std::
 
 namespace {
 
-void check_input(const Input &in, int input, const std::string &file) {
+void check_input(const Input& in, int input, const std::string& file) {
   const std::string label = input_label(input);
   if (auto p = set_count_problem(in.mfs.size()); !p.empty()) throw FisError(file, 0, label + " " + p);
   if (auto p = range_problem(in.range_lo, in.range_hi); !p.empty()) throw FisError(file, 0, label + ": " + p);
@@ -92,7 +92,7 @@ void check_input(const Input &in, int input, const std::string &file) {
 
 } // namespace
 
-void check_model(const FisModel &m, const std::string &file) {
+void check_model(const FisModel& m, const std::string& file) {
   check_input(m.e, 1, file);
   check_input(m.de, 2, file);
   if (m.u.mfs.empty()) throw FisError(file, 0, "the output has no MF");

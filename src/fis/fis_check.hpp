@@ -21,16 +21,16 @@ std::string range_problem(double lo, double hi);
 /// Number of sets of an input: kMinSets..kMaxSets.
 std::string set_count_problem(std::size_t n);
 /// One gaussmf [sigma c]: finite, sigma > 0 and small enough that the width sigma * sqrt(2) is finite.
-std::string gauss_problem(const GaussMf &mf);
+std::string gauss_problem(const GaussMf& mf);
 /// Set k (1-based, k >= 2) after set k - 1: centers strictly increasing, as the core requires.
 std::string order_problem(int k, double previous_center, double center);
 /// One constant output value: finite.
-std::string constant_problem(const ConstantMf &mf);
+std::string constant_problem(const ConstantMf& mf);
 /// One rule against the set counts: indices in range (no 0 = don't care, no negative = NOT), weight in [0,
 /// 1].
-std::string rule_problem(const Rule &r, std::size_t n_e, std::size_t n_de, std::size_t n_out);
+std::string rule_problem(const Rule& r, std::size_t n_e, std::size_t n_de, std::size_t n_out);
 
 /// Throws FisError(file, 0, reason) at the first problem of the model, in file order.
-void check_model(const FisModel &m, const std::string &file);
+void check_model(const FisModel& m, const std::string& file);
 
 } // namespace amlfc::fis::detail

@@ -11,11 +11,11 @@
 namespace amlfc::fis {
 namespace {
 
-constexpr std::array<const char *, 5> kTermNames = {"NB", "NS", "ZO", "PS", "PB"};
+constexpr std::array<const char*, 5> kTermNames = {"NB", "NS", "ZO", "PS", "PB"};
 
 /// Input with Range = [first mean, last mean], so that the file's clamp is Algorithm 3 step 1, and
 /// gaussmf sigma = v / sqrt(2): exp(-(x - m)^2 / v^2) = exp(-(x - m)^2 / (2 sigma^2)).
-Input to_input(const core::GaussianBank<double, 5> &bank, const char *name) {
+Input to_input(const core::GaussianBank<double, 5>& bank, const char* name) {
   Input in{name, bank.mean.front(), bank.mean.back(), {}};
   for (std::size_t k = 0; k < 5; ++k)
     in.mfs.push_back({kTermNames[k], bank.width[k] / std::numbers::sqrt2, bank.mean[k]});
@@ -24,7 +24,7 @@ Input to_input(const core::GaussianBank<double, 5> &bank, const char *name) {
 
 } // namespace
 
-FisModel to_model(const core::FuzzySystem<double, 5, 5> &s, const std::string &name) {
+FisModel to_model(const core::FuzzySystem<double, 5, 5>& s, const std::string& name) {
   if (const core::Status st = core::validate(s); st != core::Status::ok)
     throw FisError(name, 0, std::string("the system cannot be exported: ") + core::to_string(st));
   FisModel m;
@@ -34,7 +34,7 @@ FisModel to_model(const core::FuzzySystem<double, 5, 5> &s, const std::string &n
 
   // One output constant per distinct value of `out`, ascending; 0 and -0 are one value, written 0.
   std::vector<double> values;
-  for (const auto &row : s.out)
+  for (const auto& row : s.out)
     for (double z : row) values.push_back(z == 0 ? 0.0 : z);
   std::sort(values.begin(), values.end());
   values.erase(std::unique(values.begin(), values.end()), values.end());
@@ -54,7 +54,7 @@ FisModel to_model(const core::FuzzySystem<double, 5, 5> &s, const std::string &n
   // A .fis weight is at most 1; the core allows more. Dividing every weight by the largest leaves
   // U = sum(w A z) / sum(w A) (eq. 4) unchanged.
   double max_weight = 0;
-  for (const auto &row : s.weight)
+  for (const auto& row : s.weight)
     for (double w : row) max_weight = std::max(max_weight, w);
   for (std::size_t i = 0; i < 5; ++i)
     for (std::size_t j = 0; j < 5; ++j) {

@@ -19,9 +19,9 @@ struct Evaluator::Impl {
   template <std::size_t NE, std::size_t NDE> struct Sized;
   static constexpr std::size_t kCounts = kMaxSets - kMinSets + 1; // set counts per input
   /// The Sized system for the model's set counts (checked to lie in kMinSets..kMaxSets).
-  static std::shared_ptr<const Impl> make(const FisModel &m);
+  static std::shared_ptr<const Impl> make(const FisModel& m);
   template <std::size_t... K>
-  static std::shared_ptr<Impl> make_sized(const FisModel &m, std::size_t key, std::index_sequence<K...>);
+  static std::shared_ptr<Impl> make_sized(const FisModel& m, std::size_t key, std::index_sequence<K...>);
 };
 
 template <std::size_t NE, std::size_t NDE> struct Evaluator::Impl::Sized final : Evaluator::Impl {
@@ -36,7 +36,7 @@ template <std::size_t NE, std::size_t NDE> struct Evaluator::Impl::Sized final :
   /// Width v = sigma * sqrt(2) (gaussmf to eq. 2). Cell (i, j) gets W = sum of its rules' weights
   /// and z = sum((w / W) z), so that W A_i B_j z is the sum of the rules' terms w A_i B_j z in eq. 4.
   /// (A weighted mean of the constants: it cannot overflow, and a lone rule keeps its z exactly.)
-  explicit Sized(const FisModel &m) {
+  explicit Sized(const FisModel& m) {
     for (std::size_t k = 0; k < NE; ++k) {
       sys.e.mean[k] = m.e.mfs[k].center;
       sys.e.width[k] = m.e.mfs[k].sigma * std::numbers::sqrt2;
@@ -45,14 +45,14 @@ template <std::size_t NE, std::size_t NDE> struct Evaluator::Impl::Sized final :
       sys.de.mean[k] = m.de.mfs[k].center;
       sys.de.width[k] = m.de.mfs[k].sigma * std::numbers::sqrt2;
     }
-    const auto cell = [](const Rule &r) {
+    const auto cell = [](const Rule& r) {
       return std::pair{static_cast<std::size_t>(r.e_set - 1), static_cast<std::size_t>(r.de_set - 1)};
     };
-    for (const Rule &r : m.rules) {
+    for (const Rule& r : m.rules) {
       const auto [i, j] = cell(r);
       sys.weight[i][j] += r.weight;
     }
-    for (const Rule &r : m.rules) {
+    for (const Rule& r : m.rules) {
       const auto [i, j] = cell(r);
       if (r.weight > 0)
         sys.out[i][j] += r.weight / sys.weight[i][j] * m.u.mfs[static_cast<std::size_t>(r.out - 1)].value;
@@ -64,7 +64,7 @@ template <std::size_t NE, std::size_t NDE> struct Evaluator::Impl::Sized final :
 };
 
 template <std::size_t... K>
-std::shared_ptr<Evaluator::Impl> Evaluator::Impl::make_sized(const FisModel &m, std::size_t key,
+std::shared_ptr<Evaluator::Impl> Evaluator::Impl::make_sized(const FisModel& m, std::size_t key,
                                                              std::index_sequence<K...>) {
   // Key K stands for NE = min + K / kCounts sets of E and NDE = min + K % kCounts of DE; the fold
   // builds the one instantiation whose key matches.
@@ -73,7 +73,7 @@ std::shared_ptr<Evaluator::Impl> Evaluator::Impl::make_sized(const FisModel &m, 
   return built;
 }
 
-std::shared_ptr<const Evaluator::Impl> Evaluator::Impl::make(const FisModel &m) {
+std::shared_ptr<const Evaluator::Impl> Evaluator::Impl::make(const FisModel& m) {
   const std::size_t key = (m.e.mfs.size() - kMinSets) * kCounts + (m.de.mfs.size() - kMinSets);
   std::shared_ptr<Impl> built = make_sized(m, key, std::make_index_sequence<kCounts * kCounts>{});
   built->e_lo = m.e.range_lo;
@@ -83,7 +83,7 @@ std::shared_ptr<const Evaluator::Impl> Evaluator::Impl::make(const FisModel &m) 
   return built;
 }
 
-Evaluator::Evaluator(const FisModel &m) {
+Evaluator::Evaluator(const FisModel& m) {
   detail::check_model(m, m.name);
   impl_ = Impl::make(m);
 }

@@ -62,8 +62,8 @@ struct Entries {
   std::string section; // "[Input1]"
   int line = 0;
   std::vector<Entry> list;
-  const Entry *find(std::string_view key) const {
-    for (const Entry &e : list)
+  const Entry* find(std::string_view key) const {
+    for (const Entry& e : list)
       if (e.key == key) return &e;
     return nullptr;
   }
@@ -87,20 +87,20 @@ bool is_digits(std::string_view s) {
 
 class Parser {
 public:
-  Parser(std::string_view text, const std::string &file) : file_(file) { split(text); }
+  Parser(std::string_view text, const std::string& file) : file_(file) { split(text); }
 
   FisModel model() {
     FisModel m;
     const SystemFacts facts = system(m);
-    if (const auto *extra = first_unknown_section()) {
-      const auto &[name, sec] = *extra;
+    if (const auto* extra = first_unknown_section()) {
+      const auto& [name, sec] = *extra;
       if (name.starts_with("Input") && is_digits(name.substr(5)))
         fail(sec.line, "section [" + name + "] is not supported: exactly 2 inputs, [Input1] and [Input2]");
       if (name.starts_with("Output") && is_digits(name.substr(6)))
         fail(sec.line, "section [" + name + "] is not supported: exactly 1 output, [Output1]");
       fail(sec.line, "unknown section [" + name + "]");
     }
-    for (const char *name : {"Input1", "Input2", "Output1", "Rules"}) require_section(name);
+    for (const char* name : {"Input1", "Input2", "Output1", "Rules"}) require_section(name);
     m.e = input(1);
     m.de = input(2);
     m.u = output();
@@ -109,13 +109,13 @@ public:
   }
 
 private:
-  [[noreturn]] void fail(int line, const std::string &why) const { throw FisError(file_, line, why); }
+  [[noreturn]] void fail(int line, const std::string& why) const { throw FisError(file_, line, why); }
 
   /// The section, first in the file, that the subset does not have.
-  const std::pair<const std::string, Section> *first_unknown_section() const {
-    const std::pair<const std::string, Section> *first = nullptr;
-    for (const auto &entry : sections_) {
-      const std::string &name = entry.first;
+  const std::pair<const std::string, Section>* first_unknown_section() const {
+    const std::pair<const std::string, Section>* first = nullptr;
+    for (const auto& entry : sections_) {
+      const std::string& name = entry.first;
       if (name == "System" || name == "Input1" || name == "Input2" || name == "Output1" || name == "Rules")
         continue;
       if (first == nullptr || entry.second.line < first->second.line) first = &entry;
@@ -127,7 +127,7 @@ private:
   /// counted, so line numbers are those of an editor.
   void split(std::string_view text) {
     if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3); // UTF-8 byte order mark
-    Section *current = nullptr;
+    Section* current = nullptr;
     int line = 0;
     for (std::size_t pos = 0; pos <= text.size();) {
       const auto end = std::min(text.find('\n', pos), text.size());
@@ -152,23 +152,23 @@ private:
     }
   }
 
-  const Section &require_section(const std::string &name) const {
+  const Section& require_section(const std::string& name) const {
     const auto it = sections_.find(name);
     if (it == sections_.end()) fail(0, "missing section [" + name + "]");
     return it->second;
   }
 
   /// The Key=value rows of a section; `allowed` says which keys it may have.
-  template <typename Allowed> Entries entries(const std::string &name, Allowed allowed) const {
-    const Section &sec = require_section(name);
+  template <typename Allowed> Entries entries(const std::string& name, Allowed allowed) const {
+    const Section& sec = require_section(name);
     Entries out{"[" + name + "]", sec.line, {}};
-    for (const Row &row : sec.rows) {
+    for (const Row& row : sec.rows) {
       const auto eq = row.text.find('=');
       if (eq == std::string_view::npos) fail(row.line, "expected Key=value in " + out.section);
       Entry e{row.line, std::string(trim(row.text.substr(0, eq))), trim(row.text.substr(eq + 1))};
       if (e.key.empty()) fail(row.line, "a key is missing before '=' in " + out.section);
       if (!allowed(e.key)) fail(row.line, "unknown key '" + e.key + "' in " + out.section);
-      if (const Entry *first = out.find(e.key))
+      if (const Entry* first = out.find(e.key))
         fail(row.line, "duplicate key '" + e.key + "' in " + out.section + " (first at line " +
                            std::to_string(first->line) + ")");
       out.list.push_back(std::move(e));
@@ -176,14 +176,14 @@ private:
     return out;
   }
 
-  const Entry &need(const Entries &es, std::string_view key) const {
-    if (const Entry *e = es.find(key)) return *e;
+  const Entry& need(const Entries& es, std::string_view key) const {
+    if (const Entry* e = es.find(key)) return *e;
     fail(es.line, "missing key '" + std::string(key) + "' in " + es.section);
   }
 
   // --- values ------------------------------------------------------------------------------
 
-  std::string quoted(const Entry &e) const {
+  std::string quoted(const Entry& e) const {
     const std::string_view v = e.value;
     if (v.size() < 2 || v.front() != '\'' || v.back() != '\'' ||
         v.substr(1, v.size() - 2).find('\'') != v.npos)
@@ -192,7 +192,7 @@ private:
   }
 
   /// A finite number; `what` names it in errors.
-  double number(int line, std::string_view token, const std::string &what) const {
+  double number(int line, std::string_view token, const std::string& what) const {
     std::string_view t = token;
     if (t.starts_with('+')) t.remove_prefix(1); // from_chars takes no leading '+'
     double x = 0;
@@ -209,17 +209,17 @@ private:
   }
 
   /// A whole number such as "2" or "2.000" (fuzzylite writes rule indices with decimals).
-  int whole(int line, std::string_view token, const std::string &what) const {
+  int whole(int line, std::string_view token, const std::string& what) const {
     const double x = number(line, token, what);
     if (x != std::floor(x)) fail(line, what + ": '" + std::string(token) + "' is not a whole number");
     if (std::fabs(x) > 1e9) fail(line, what + ": '" + std::string(token) + "' is too large");
     return static_cast<int>(x);
   }
 
-  int whole(const Entry &e) const { return whole(e.line, e.value, e.key); }
+  int whole(const Entry& e) const { return whole(e.line, e.value, e.key); }
 
   /// A list "[a b ...]" of finite numbers (blanks or commas between them).
-  std::vector<double> list(const Entry &e, const std::string &what) const {
+  std::vector<double> list(const Entry& e, const std::string& what) const {
     const std::string_view v = e.value;
     if (v.size() < 2 || v.front() != '[' || v.back() != ']')
       fail(e.line, what + " must be a list of numbers in brackets, like [-5 5]");
@@ -229,7 +229,7 @@ private:
     return out;
   }
 
-  MfText mf_text(const Entry &e, const std::string &form) const {
+  MfText mf_text(const Entry& e, const std::string& form) const {
     std::string_view v = e.value;
     const auto bad = [&] { fail(e.line, e.key + " must look like " + e.key + "=" + form); };
     const auto take_quoted = [&] {
@@ -254,24 +254,24 @@ private:
 
   // --- sections ------------------------------------------------------------------------------
 
-  SystemFacts system(FisModel &m) const {
+  SystemFacts system(FisModel& m) const {
     static constexpr std::string_view kKeys[] = {"Name",       "Type",      "Version",     "NumInputs",
                                                  "NumOutputs", "NumRules",  "AndMethod",   "OrMethod",
                                                  "ImpMethod",  "AggMethod", "DefuzzMethod"};
-    const Entries es = entries("System", [](const std::string &k) {
+    const Entries es = entries("System", [](const std::string& k) {
       for (std::string_view known : kKeys)
         if (k == known) return true;
       return false;
     });
     m.name = quoted(need(es, "Name"));
-    const auto require_string = [&](std::string_view key, const std::string &only) {
-      const Entry &e = need(es, key);
+    const auto require_string = [&](std::string_view key, const std::string& only) {
+      const Entry& e = need(es, key);
       const std::string v = quoted(e);
       if (v != only) fail(e.line, e.key + " '" + v + "' is not supported: only '" + only + "'");
     };
     require_string("Type", "sugeno");
-    const auto require_count = [&](std::string_view key, int only, const std::string &what) {
-      const Entry &e = need(es, key);
+    const auto require_count = [&](std::string_view key, int only, const std::string& what) {
+      const Entry& e = need(es, key);
       const int n = whole(e);
       if (n != only) fail(e.line, e.key + "=" + std::to_string(n) + " is not supported: exactly " + what);
     };
@@ -281,18 +281,18 @@ private:
     require_string("DefuzzMethod", "wtaver");
     // Accepted but unused: rules are AND-only and outputs constant, so these change nothing.
     for (std::string_view key : {"OrMethod", "ImpMethod", "AggMethod"})
-      if (const Entry *e = es.find(key)) quoted(*e);
-    const Entry &rules = need(es, "NumRules");
+      if (const Entry* e = es.find(key)) quoted(*e);
+    const Entry& rules = need(es, "NumRules");
     SystemFacts facts{whole(rules), rules.line};
     if (facts.num_rules < 0) fail(rules.line, "NumRules must be >= 0");
     return facts;
   }
 
   /// The MF rows of a section in order MF1..MFn; fails at the NumMFs row when one is missing.
-  std::vector<const Entry *> mf_rows(const Entries &es, const Entry &num_mfs, int n,
-                                     const std::string &label) const {
-    std::vector<const Entry *> rows(static_cast<std::size_t>(n), nullptr);
-    for (const Entry &e : es.list) {
+  std::vector<const Entry*> mf_rows(const Entries& es, const Entry& num_mfs, int n,
+                                    const std::string& label) const {
+    std::vector<const Entry*> rows(static_cast<std::size_t>(n), nullptr);
+    for (const Entry& e : es.list) {
       if (!e.key.starts_with("MF")) continue;
       const int k = whole(e.line, e.key.substr(2), "MF number");
       if (k < 1 || k > n)
@@ -303,7 +303,7 @@ private:
       rows[static_cast<std::size_t>(k - 1)] = &e;
     }
     std::size_t present = 0;
-    for (const Entry *e : rows) present += e != nullptr;
+    for (const Entry* e : rows) present += e != nullptr;
     for (std::size_t k = 0; k < rows.size(); ++k)
       if (rows[k] == nullptr)
         fail(num_mfs.line, label + ": NumMFs=" + std::to_string(n) + " but there are " +
@@ -312,15 +312,15 @@ private:
     return rows;
   }
 
-  static bool section_key(const std::string &k) {
+  static bool section_key(const std::string& k) {
     return k == "Name" || k == "Range" || k == "NumMFs" || (k.starts_with("MF") && is_digits(k.substr(2)));
   }
 
   /// Name and Range of an input or of the output.
   template <typename Variable>
-  void name_and_range(const Entries &es, const std::string &label, Variable &var) const {
+  void name_and_range(const Entries& es, const std::string& label, Variable& var) const {
     var.name = quoted(need(es, "Name"));
-    const Entry &range = need(es, "Range");
+    const Entry& range = need(es, "Range");
     const std::vector<double> r = list(range, label + " Range");
     if (r.size() != 2)
       fail(range.line, label + " Range needs 2 numbers [lo hi], got " + std::to_string(r.size()));
@@ -334,14 +334,14 @@ private:
     const Entries es = entries("Input" + std::to_string(index), section_key);
     Input in;
     name_and_range(es, label, in);
-    const Entry &num_mfs = need(es, "NumMFs");
+    const Entry& num_mfs = need(es, "NumMFs");
     const int n = whole(num_mfs);
     if (n < 0) fail(num_mfs.line, label + ": NumMFs must be >= 0");
     if (auto p = detail::set_count_problem(static_cast<std::size_t>(n)); !p.empty())
       fail(num_mfs.line, label + " " + p);
     const auto rows = mf_rows(es, num_mfs, n, label);
     for (int k = 1; k <= n; ++k) {
-      const Entry &e = *rows[static_cast<std::size_t>(k - 1)];
+      const Entry& e = *rows[static_cast<std::size_t>(k - 1)];
       const std::string what = label + " MF " + std::to_string(k);
       const MfText t = mf_text(e, "'NAME':'gaussmf',[sigma c]");
       if (t.type != "gaussmf") fail(e.line, what + " '" + t.type + "' is not supported: only gaussmf");
@@ -364,12 +364,12 @@ private:
     const Entries es = entries("Output1", section_key);
     Output out;
     name_and_range(es, label, out);
-    const Entry &num_mfs = need(es, "NumMFs");
+    const Entry& num_mfs = need(es, "NumMFs");
     const int n = whole(num_mfs);
     if (n < 1) fail(num_mfs.line, "output: NumMFs=" + std::to_string(n) + ": at least 1 constant is needed");
     const auto rows = mf_rows(es, num_mfs, n, label);
     for (int k = 1; k <= n; ++k) {
-      const Entry &e = *rows[static_cast<std::size_t>(k - 1)];
+      const Entry& e = *rows[static_cast<std::size_t>(k - 1)];
       const std::string what = label + " MF " + std::to_string(k);
       const MfText t = mf_text(e, "'NAME':'constant',[z]");
       if (t.type != "constant") fail(e.line, what + " '" + t.type + "' is not supported: only constant");
@@ -382,7 +382,7 @@ private:
   }
 
   /// One rule row "i j, k (w) : c" (blanks and commas between the indices are free).
-  Rule rule(const Row &row, int index, const FisModel &m) const {
+  Rule rule(const Row& row, int index, const FisModel& m) const {
     const std::string what = "rule " + std::to_string(index);
     const std::string_view s = row.text;
     const auto open = s.find('(');
@@ -410,25 +410,25 @@ private:
     return r;
   }
 
-  std::vector<Rule> rules(const FisModel &m, const SystemFacts &facts) const {
-    const Section &sec = require_section("Rules");
+  std::vector<Rule> rules(const FisModel& m, const SystemFacts& facts) const {
+    const Section& sec = require_section("Rules");
     std::vector<Rule> out;
-    for (const Row &row : sec.rows) out.push_back(rule(row, static_cast<int>(out.size()) + 1, m));
+    for (const Row& row : sec.rows) out.push_back(rule(row, static_cast<int>(out.size()) + 1, m));
     if (static_cast<int>(out.size()) != facts.num_rules)
       fail(facts.num_rules_line, "NumRules=" + std::to_string(facts.num_rules) + " but [Rules] has " +
                                      std::to_string(out.size()) + " rules");
     return out;
   }
 
-  const std::string &file_;
+  const std::string& file_;
   std::map<std::string, Section> sections_;
 };
 
 } // namespace
 
-FisModel parse_fis(std::string_view text, const std::string &file) { return Parser(text, file).model(); }
+FisModel parse_fis(std::string_view text, const std::string& file) { return Parser(text, file).model(); }
 
-FisModel read_fis(const std::string &path) {
+FisModel read_fis(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw FisError(path, 0, "the file cannot be read: it is a directory");

@@ -18,7 +18,7 @@ using detail::format_number;
 /// Appends lines; the writers read top-down like the files they produce.
 class Text {
 public:
-  Text &operator()(const std::string &line) {
+  Text& operator()(const std::string& line) {
     out_ += line;
     out_ += '\n';
     return *this;
@@ -32,14 +32,14 @@ private:
 // --- .fis ------------------------------------------------------------------------------------
 
 /// A .fis name stands between single quotes on one line: MATLAB has no escape for either.
-void check_fis_name(const std::string &name, const std::string &what, const std::string &file) {
+void check_fis_name(const std::string& name, const std::string& what, const std::string& file) {
   if (name.find_first_of("'\r\n") != std::string::npos)
     throw FisError(file, 0,
                    what + " name '" + name +
                        "' cannot be written to a .fis file: it contains a quote or a line break");
 }
 
-void write_fis_input(Text &t, const Input &in, int index) {
+void write_fis_input(Text& t, const Input& in, int index) {
   t("[Input" + std::to_string(index) + "]");
   t("Name='" + in.name + "'");
   t("Range=[" + format_number(in.range_lo) + " " + format_number(in.range_hi) + "]");
@@ -57,18 +57,18 @@ bool is_ascii_alnum(char c) {
 }
 
 std::string ascii_lower(std::string s) {
-  for (char &c : s)
+  for (char& c : s)
     if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
   return s;
 }
 
 /// Words of fuzzylite's rule grammar and its hedges: a term named "very" would read as a hedge.
-bool is_reserved(const std::string &name) {
-  static constexpr std::array<const char *, 13> kWords = {"if",       "is",   "and", "or",        "then",
-                                                          "with",     "not",  "any", "extremely", "seldom",
-                                                          "somewhat", "very", "none"};
+bool is_reserved(const std::string& name) {
+  static constexpr std::array<const char*, 13> kWords = {"if",       "is",   "and", "or",        "then",
+                                                         "with",     "not",  "any", "extremely", "seldom",
+                                                         "somewhat", "very", "none"};
   const std::string lower = ascii_lower(name);
-  for (const char *w : kWords)
+  for (const char* w : kWords)
     if (lower == w) return true;
   return false;
 }
@@ -78,7 +78,7 @@ bool is_reserved(const std::string &name) {
 /// becomes "_", a reserved word gets a trailing '_', and a name already taken gets "_2", "_3", ...
 class Identifiers {
 public:
-  std::string add(const std::string &name) {
+  std::string add(const std::string& name) {
     std::string base;
     for (char c : name) base += is_ascii_alnum(c) || c == '_' ? c : '_';
     if (base.empty()) base.push_back('_');
@@ -93,14 +93,14 @@ private:
   std::set<std::string> used_;
 };
 
-template <typename Mfs> std::vector<std::string> term_ids(const Mfs &mfs) {
+template <typename Mfs> std::vector<std::string> term_ids(const Mfs& mfs) {
   Identifiers ids;
   std::vector<std::string> out;
-  for (const auto &mf : mfs) out.push_back(ids.add(mf.name));
+  for (const auto& mf : mfs) out.push_back(ids.add(mf.name));
   return out;
 }
 
-void write_fll_input(Text &t, const Input &in, const std::string &id, const std::vector<std::string> &terms) {
+void write_fll_input(Text& t, const Input& in, const std::string& id, const std::vector<std::string>& terms) {
   t("InputVariable: " + id);
   t("  enabled: true");
   t("  range: " + format_number(in.range_lo) + " " + format_number(in.range_hi));
@@ -112,15 +112,15 @@ void write_fll_input(Text &t, const Input &in, const std::string &id, const std:
 
 } // namespace
 
-std::string write_fis(const FisModel &m) {
+std::string write_fis(const FisModel& m) {
   detail::check_model(m, m.name);
   check_fis_name(m.name, "the system", m.name);
   check_fis_name(m.e.name, "input 1", m.name);
   check_fis_name(m.de.name, "input 2", m.name);
   check_fis_name(m.u.name, "the output", m.name);
-  for (const auto *in : {&m.e, &m.de})
-    for (const GaussMf &mf : in->mfs) check_fis_name(mf.name, "an input MF", m.name);
-  for (const ConstantMf &mf : m.u.mfs) check_fis_name(mf.name, "an output MF", m.name);
+  for (const auto* in : {&m.e, &m.de})
+    for (const GaussMf& mf : in->mfs) check_fis_name(mf.name, "an input MF", m.name);
+  for (const ConstantMf& mf : m.u.mfs) check_fis_name(mf.name, "an output MF", m.name);
 
   Text t;
   t("[System]");
@@ -147,13 +147,13 @@ std::string write_fis(const FisModel &m) {
       format_number(m.u.mfs[k].value) + "]");
   t("");
   t("[Rules]");
-  for (const Rule &r : m.rules)
+  for (const Rule& r : m.rules)
     t(std::to_string(r.e_set) + " " + std::to_string(r.de_set) + ", " + std::to_string(r.out) + " (" +
       format_number(r.weight) + ") : 1");
   return std::move(t).str();
 }
 
-std::string write_fll(const FisModel &m) {
+std::string write_fll(const FisModel& m) {
   detail::check_model(m, m.name);
   Identifiers variables;
   const std::string e_id = variables.add(m.e.name), de_id = variables.add(m.de.name),
@@ -180,10 +180,10 @@ std::string write_fll(const FisModel &m) {
   t("  disjunction: none");
   t("  implication: none");
   t("  activation: General");
-  const auto at = [](const std::vector<std::string> &ids, int one_based) {
+  const auto at = [](const std::vector<std::string>& ids, int one_based) {
     return ids[static_cast<std::size_t>(one_based - 1)];
   };
-  for (const Rule &r : m.rules) {
+  for (const Rule& r : m.rules) {
     std::string rule = "  rule: if " + e_id + " is " + at(e_terms, r.e_set) + " and " + de_id + " is " +
                        at(de_terms, r.de_set) + " then " + u_id + " is " + at(u_terms, r.out);
     if (r.weight != 1) rule += " with " + format_number(r.weight);

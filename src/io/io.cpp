@@ -14,7 +14,8 @@
 namespace amlfc::io {
 
 InputError::InputError(const std::string& file, int line, const std::string& message)
-    : std::runtime_error(line > 0 ? file + ":" + std::to_string(line) + ": " + message : file + ": " + message) {}
+    : std::runtime_error(line > 0 ? file + ":" + std::to_string(line) + ": " + message
+                                  : file + ": " + message) {}
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -74,7 +75,8 @@ std::vector<std::vector<double>> read_numeric_csv(const std::string& path, std::
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
+      continue;
     std::vector<std::string> fields;
     std::size_t start = 0;
     for (;;) {
@@ -93,14 +95,16 @@ std::vector<std::vector<double>> read_numeric_csv(const std::string& path, std::
     if (first && !numeric) { // a header
       first = false;
       if (fields.size() != columns)
-        throw InputError(path, line_no, "header has " + std::to_string(fields.size()) + " columns, expected " +
-                                            std::to_string(columns));
+        throw InputError(path, line_no,
+                         "header has " + std::to_string(fields.size()) + " columns, expected " +
+                             std::to_string(columns));
       continue;
     }
     first = false;
     if (fields.size() != columns)
-      throw InputError(path, line_no, "expected " + std::to_string(columns) + " comma-separated numbers, found " +
-                                          std::to_string(fields.size()) + " fields");
+      throw InputError(path, line_no,
+                       "expected " + std::to_string(columns) + " comma-separated numbers, found " +
+                           std::to_string(fields.size()) + " fields");
     if (!numeric) {
       for (const auto& f : fields) {
         double v = 0;

@@ -77,7 +77,8 @@ TEST_F(Cli, ExportedFileEvaluatesToTheCoreValue) {
     const auto builtin = run(std::string("fis eval") + args);
     ASSERT_EQ(from_file.code, 0) << from_file.err;
     EXPECT_EQ(from_file.out, builtin.out);
-    EXPECT_NEAR(std::stod(from_file.out), amlfc::core::evaluate(amlfc::core::default_system<double>(), e, de).u, 1e-15);
+    EXPECT_NEAR(std::stod(from_file.out),
+                amlfc::core::evaluate(amlfc::core::default_system<double>(), e, de).u, 1e-15);
   }
 }
 
@@ -164,7 +165,8 @@ TEST_F(Cli, FailedWriteLeavesNoTemporaryFileBehind) {
   EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(target / "inside"), "keep me\n");
   int entries = 0;
-  for (const auto& e : fs::directory_iterator(dir_)) entries += e.path().filename().string().rfind("taken.fis.tmp", 0) == 0;
+  for (const auto& e : fs::directory_iterator(dir_))
+    entries += e.path().filename().string().rfind("taken.fis.tmp", 0) == 0;
   EXPECT_EQ(entries, 0) << "a temporary file was left behind";
 }
 
@@ -186,9 +188,11 @@ TEST_F(Cli, EveryBadFisFileIsRefusedWithItsExpectedMessage) {
         << entry.path() << " lacks '% expect: line N: phrase'";
     const auto r = run("fis eval '" + entry.path().string() + "' --e 0 --de 0");
     EXPECT_EQ(r.code, 2) << entry.path();
-    const std::string where = line > 0 ? entry.path().string() + ":" + std::to_string(line) + ":" : entry.path().string() + ":";
+    const std::string where =
+        line > 0 ? entry.path().string() + ":" + std::to_string(line) + ":" : entry.path().string() + ":";
     EXPECT_NE(r.err.find(where), std::string::npos) << entry.path() << "\n" << r.err;
-    EXPECT_NE(r.err.find(phrase), std::string::npos) << entry.path() << "\nexpected: " << phrase << "\ngot: " << r.err;
+    EXPECT_NE(r.err.find(phrase), std::string::npos)
+        << entry.path() << "\nexpected: " << phrase << "\ngot: " << r.err;
     EXPECT_EQ(r.out, "") << entry.path();
   }
   EXPECT_GE(files, 15);

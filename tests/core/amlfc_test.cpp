@@ -72,7 +72,7 @@ TEST(Amlfc, UpdateIsEq12And13WithTheorem1Rates) {
   EXPECT_NEAR(tel.beta_v, beta_v, 1e-12 * beta_v);
   EXPECT_NEAR(tel.bound_m, 2 / (g.norm2_mean() * ratio2), 1e-12 * tel.bound_m);
   for (std::size_t k = 0; k < 5; ++k) {
-    EXPECT_NEAR(st.sys.e.mean[k], before.e.mean[k] + beta_m * pe * g.e.mean[k], 1e-12);   // eq. 12
+    EXPECT_NEAR(st.sys.e.mean[k], before.e.mean[k] + beta_m * pe * g.e.mean[k], 1e-12);       // eq. 12
     EXPECT_NEAR(st.sys.de.width[k], before.de.width[k] + beta_v * pe * g.de.width[k], 1e-12); // eq. 13
   }
 }
@@ -238,7 +238,8 @@ struct Literal {
   double beta_m, beta_v;
 };
 
-void literal_reference(Literal& L, const Grid<double, 5, 5>& t, double E, double DE, double adj, double beta_max) {
+void literal_reference(Literal& L, const Grid<double, 5, 5>& t, double E, double DE, double adj,
+                       double beta_max) {
   E = std::min(std::max(E, L.m[0]), L.m[4]);
   DE = std::min(std::max(DE, L.mde[0]), L.mde[4]);
   int x = 0, y = 0;
@@ -251,7 +252,8 @@ void literal_reference(Literal& L, const Grid<double, 5, 5>& t, double E, double
   const double de1 = std::exp(-std::pow(DE - m6, 2) / std::pow(sd6, 2));
   const double de2 = std::exp(-std::pow(m7 - DE, 2) / std::pow(sd7, 2));
   const double S = e1 * de1 + e1 * de2 + e2 * de1 + e2 * de2;
-  const double U = (e1 * de1 * t[x][y] + e1 * de2 * t[x][y + 1] + e2 * de1 * t[x + 1][y] + e2 * de2 * t[x + 1][y + 1]) / S;
+  const double U =
+      (e1 * de1 * t[x][y] + e1 * de2 * t[x][y + 1] + e2 * de1 * t[x + 1][y] + e2 * de2 * t[x + 1][y + 1]) / S;
   const double pe = E + DE;
   // Algorithm 5.
   if (std::abs(pe) >= adj && E != 0) {

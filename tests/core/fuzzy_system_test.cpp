@@ -178,7 +178,8 @@ double algorithm3(const FuzzySystem<double, 5, 5>& s, double E, double DE, int* 
   const double de2 = std::exp(-std::pow(mde[y + 1] - DE, 2) / std::pow(sdde[y + 1], 2));
   // Step 4.
   const auto& t = s.out;
-  return ((e1 * de1 * t[x][y]) + (e1 * de2 * t[x][y + 1]) + (e2 * de1 * t[x + 1][y]) + (e2 * de2 * t[x + 1][y + 1])) /
+  return ((e1 * de1 * t[x][y]) + (e1 * de2 * t[x][y + 1]) + (e2 * de1 * t[x + 1][y]) +
+          (e2 * de2 * t[x + 1][y + 1])) /
          ((e1 * de1) + (e1 * de2) + (e2 * de1) + (e2 * de2));
 }
 
@@ -217,7 +218,9 @@ TEST(FuzzySystem, FloatAgreesWithDoubleWithinStatedBound) {
     const double x = e(rng), y = de(rng);
     for (Path p : {Path::full_grid, Path::active_cell}) {
       const float uf = evaluate(sf, static_cast<float>(x), static_cast<float>(y), p).u;
-      const double ud = evaluate(sd, static_cast<double>(static_cast<float>(x)), static_cast<double>(static_cast<float>(y)), p).u;
+      const double ud = evaluate(sd, static_cast<double>(static_cast<float>(x)),
+                                 static_cast<double>(static_cast<float>(y)), p)
+                            .u;
       worst = std::max(worst, std::abs(static_cast<double>(uf) - ud));
     }
   }

@@ -78,7 +78,8 @@ TEST(Gradient, ActiveCellMatchesCentralDifferencesAwayFromCellBoundaries) {
     const auto s = test::random_system<double>(rng);
     std::uniform_real_distribution<double> e(s.e.mean[0], s.e.mean[4]), de(s.de.mean[0], s.de.mean[4]);
     const double x = e(rng), y = de(rng);
-    // The cell changes where an input crosses a mean; keep 1e-2 away (the stencil reaches 2e-3 x a width) so the differences see one cell.
+    // The cell changes where an input crosses a mean; keep 1e-2 away (the stencil reaches 2e-3 x a width) so
+    // the differences see one cell.
     bool near = false;
     for (std::size_t k = 0; k < 5; ++k)
       near = near || std::abs(x - s.e.mean[k]) < 1e-2 || std::abs(y - s.de.mean[k]) < 1e-2;

@@ -12,10 +12,10 @@
 namespace amlfc::test {
 
 struct PendulumRun {
-  double rmse_deg = 0;  // eq. 23 over the first 4000 control samples
-  double peak_deg = 0;  // largest |theta|
-  bool fell = false;    // |theta| > 30 deg at any time
-  int invalid = 0;      // control steps whose output was invalid
+  double rmse_deg = 0; // eq. 23 over the first 4000 control samples
+  double peak_deg = 0; // largest |theta|
+  bool fell = false;   // |theta| > 30 deg at any time
+  int invalid = 0;     // control steps whose output was invalid
 };
 
 /// Runs 20 s from theta0; `control(e_deg, de_dps, valid&)` returns U.

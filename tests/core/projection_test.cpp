@@ -20,8 +20,10 @@ std::array<double, 5> dykstra(std::array<double, 5> x, const SetBounds<double>& 
       std::array<double, 5> y = x;
       for (int k = 0; k < 5; ++k) y[k] += inc[c][k];
       std::array<double, 5> p = y;
-      if (c == 0) p[0] = std::max(p[0], b.mean_lo);
-      else if (c == 1) p[4] = std::min(p[4], b.mean_hi);
+      if (c == 0)
+        p[0] = std::max(p[0], b.mean_lo);
+      else if (c == 1)
+        p[4] = std::min(p[4], b.mean_hi);
       else {
         const int k = c - 2; // constraint m_{k+1} - m_k >= gap, normal (-1, +1)/sqrt(2)
         const double viol = b.min_gap - (y[k + 1] - y[k]);

@@ -11,7 +11,8 @@ namespace amlfc::test {
 /// Random increasing means with spacing in [0.5, 1.5] x `spacing`, widths in [0.3, 1.5] x spacing.
 template <typename T, std::size_t N>
 core::GaussianBank<T, N> random_bank(std::mt19937_64& rng, T first, T spacing) {
-  std::uniform_real_distribution<T> gap(T(0.5) * spacing, T(1.5) * spacing), wid(T(0.3) * spacing, T(1.5) * spacing);
+  std::uniform_real_distribution<T> gap(T(0.5) * spacing, T(1.5) * spacing),
+      wid(T(0.3) * spacing, T(1.5) * spacing);
   core::GaussianBank<T, N> b;
   T m = first;
   for (std::size_t k = 0; k < N; ++k) {

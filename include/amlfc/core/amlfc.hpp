@@ -11,18 +11,18 @@ namespace amlfc::core {
 template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct AmlfcParams {
   FuzzySystem<T, NE, NDE> initial{}; // starting sets and rule table; also the repair values
   Path path = Path::full_grid;       // which U is adapted (the gradient is exact for that path)
-  T tau_p_s = T(0.5);      // [s] p_e = e + tau_p * de (eq. 9); the paper's literal form is 1 s.
-                           // 0.5 by measurement (docs/CONTROLLER.md): with a small tau_p, p_e
-                           // ignores the damping and the adaptation chatters, or falls
-  T eta_m = T(1);          // [-] Theorem 1 numerator for the means, (0, 2); paper 1
-  T eta_v = T(1);          // [-] the same for the widths, (0, 2)
-  T beta_init = T(0.02);   // [-] initial beta_m and beta_v (paper section IV)
-  T beta_max = T(0.05);    // [-] cap on a rate, > 0. 0.05 by measurement (docs/CONTROLLER.md):
-                           // larger caps lower the RMSE by chattering, and past 5 the loop falls
-  T adj_deg = T(0.1);      // [deg] rates are not recomputed while |p_e| < adj (Algorithm 5)
-  SetBounds<T> e_bounds{};  // [deg] invariants of the E sets
-  SetBounds<T> de_bounds{}; // [deg/s] invariants of the DE sets
-  bool paper_literal = false; // Algorithms 4-5 as printed (see step_literal)
+  T tau_p_s = T(0.5);                // [s] p_e = e + tau_p * de (eq. 9); the paper's literal form is 1 s.
+                                     // 0.5 by measurement (docs/CONTROLLER.md): with a small tau_p, p_e
+                                     // ignores the damping and the adaptation chatters, or falls
+  T eta_m = T(1);                    // [-] Theorem 1 numerator for the means, (0, 2); paper 1
+  T eta_v = T(1);                    // [-] the same for the widths, (0, 2)
+  T beta_init = T(0.02);             // [-] initial beta_m and beta_v (paper section IV)
+  T beta_max = T(0.05);              // [-] cap on a rate, > 0. 0.05 by measurement (docs/CONTROLLER.md):
+                                     // larger caps lower the RMSE by chattering, and past 5 the loop falls
+  T adj_deg = T(0.1);                // [deg] rates are not recomputed while |p_e| < adj (Algorithm 5)
+  SetBounds<T> e_bounds{};           // [deg] invariants of the E sets
+  SetBounds<T> de_bounds{};          // [deg/s] invariants of the DE sets
+  bool paper_literal = false;        // Algorithms 4-5 as printed (see step_literal)
 };
 
 /// SPEC section 4 defaults on the default system. Bounds: neighbouring means at least 0.2 x the
@@ -50,12 +50,12 @@ constexpr AmlfcState<T, NE, NDE> initial_state(const AmlfcParams<T, NE, NDE>& p)
 
 /// What one step did, for logs and reports.
 template <typename T, std::size_t NE, std::size_t NDE> struct AmlfcTelemetry {
-  Inference<T, NE, NDE> inf{}; // U, clamped inputs, active cell, firing strengths
-  T p_e = T(0);                // [deg] propagation error (eq. 9)
-  T beta_m = T(0);             // rate applied to the means this step
-  T beta_v = T(0);             // rate applied to the widths this step
-  T bound_m = T(0);            // eq. 14's upper bound on beta_m this step (+inf: unbounded)
-  T bound_v = T(0);            // eq. 14's upper bound on beta_v
+  Inference<T, NE, NDE> inf{};   // U, clamped inputs, active cell, firing strengths
+  T p_e = T(0);                  // [deg] propagation error (eq. 9)
+  T beta_m = T(0);               // rate applied to the means this step
+  T beta_v = T(0);               // rate applied to the widths this step
+  T bound_m = T(0);              // eq. 14's upper bound on beta_m this step (+inf: unbounded)
+  T bound_v = T(0);              // eq. 14's upper bound on beta_v
   bool rates_recomputed = false; // outside the adj dead zone
   bool applied = false;          // parameters changed by eq. 12-13
   bool projected = false;        // the invariants had to move a parameter after the update
@@ -63,7 +63,8 @@ template <typename T, std::size_t NE, std::size_t NDE> struct AmlfcTelemetry {
 };
 
 /// Checks the parameters once (host: at load; target: at init). Returns false if unusable.
-template <typename T, std::size_t NE, std::size_t NDE> inline bool valid_params(const AmlfcParams<T, NE, NDE>& p) {
+template <typename T, std::size_t NE, std::size_t NDE>
+inline bool valid_params(const AmlfcParams<T, NE, NDE>& p) {
   auto in_open = [](T x, T lo, T hi) { return std::isfinite(x) && x > lo && x < hi; };
   return validate(p.initial) == Status::ok && std::isfinite(p.tau_p_s) && p.tau_p_s >= T(0) &&
          in_open(p.eta_m, T(0), T(2)) && in_open(p.eta_v, T(0), T(2)) && std::isfinite(p.beta_init) &&
@@ -104,8 +105,8 @@ inline bool repair(const AmlfcParams<T, NE, NDE>& p, FuzzySystem<T, NE, NDE>& s)
 
 /// Keeps the new parameters if finite, projected onto the invariants.
 template <typename T, std::size_t NE, std::size_t NDE>
-inline void commit(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st, FuzzySystem<T, NE, NDE>& next,
-                   bool finite, AmlfcTelemetry<T, NE, NDE>& tel) {
+inline void commit(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st,
+                   FuzzySystem<T, NE, NDE>& next, bool finite, AmlfcTelemetry<T, NE, NDE>& tel) {
   if (!finite) return; // a non-finite step is dropped whole: the old parameters stay
   tel.projected = project(next.e, p.e_bounds) | project(next.de, p.de_bounds);
   st.sys = next;

@@ -18,7 +18,9 @@ template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct FuzzyParam
   FuzzySystem<T, NE, NDE> sys{};
   Path path = Path::full_grid;
 };
-template <typename T> constexpr FuzzyParams<T> default_fuzzy_params() { return {default_system<T>(), Path::full_grid}; }
+template <typename T> constexpr FuzzyParams<T> default_fuzzy_params() {
+  return {default_system<T>(), Path::full_grid};
+}
 struct FuzzyState {}; // stateless; kept so every controller has Params + State + step
 
 /// One control step: U from e (deg) and de (deg/s). `tel`, when given, receives the inference.

@@ -100,11 +100,11 @@ template <typename T> constexpr FuzzySystem<T, 5, 5> paper_printed_widths_system
 /// What one evaluation produced, for the output and for telemetry.
 template <typename T, std::size_t NE, std::size_t NDE> struct Inference {
   Status status = Status::ok;
-  T u = T(0);        // eq. 4; 0 whenever status != ok
-  T e_in = T(0);     // E after the clamp of Algorithm 3 step 1, deg
-  T de_in = T(0);    // DE after the clamp, deg/s
-  std::uint8_t row = 0; // active cell: sets row, row+1 of E bracket e_in (Algorithm 3 step 2)
-  std::uint8_t col = 0; // and sets col, col+1 of DE bracket de_in
+  T u = T(0);             // eq. 4; 0 whenever status != ok
+  T e_in = T(0);          // E after the clamp of Algorithm 3 step 1, deg
+  T de_in = T(0);         // DE after the clamp, deg/s
+  std::uint8_t row = 0;   // active cell: sets row, row+1 of E bracket e_in (Algorithm 3 step 2)
+  std::uint8_t col = 0;   // and sets col, col+1 of DE bracket de_in
   Grid<T, NE, NDE> phi{}; // normalised firing strengths w_k / S (sum 1); zero outside the cell
                           // on the active-cell path
   bool valid() const { return status == Status::ok; }
@@ -121,7 +121,8 @@ template <typename T> constexpr T tiny_sum() {
 
 /// log A_k(x) = -((x - m_k)/v_k)^2 (eq. 2), kept in the log domain so that nothing underflows
 /// before the shift.
-template <typename T, std::size_t N> inline T log_membership(const GaussianBank<T, N>& b, std::size_t k, T x) {
+template <typename T, std::size_t N>
+inline T log_membership(const GaussianBank<T, N>& b, std::size_t k, T x) {
   const T z = (x - b.mean[k]) / b.width[k];
   return -z * z;
 }
@@ -202,7 +203,8 @@ inline void weighted_average(const FuzzySystem<T, NE, NDE>& s, const std::array<
 
 /// Checks what evaluate() assumes: finite means and widths, widths > 0, means strictly increasing,
 /// weights finite and >= 0, outputs finite. Call once when a system is loaded or built.
-template <typename T, std::size_t NE, std::size_t NDE> inline Status validate(const FuzzySystem<T, NE, NDE>& s) {
+template <typename T, std::size_t NE, std::size_t NDE>
+inline Status validate(const FuzzySystem<T, NE, NDE>& s) {
   auto bank_ok = [](const auto& b) {
     for (std::size_t k = 0; k < b.mean.size(); ++k) {
       if (!std::isfinite(b.mean[k]) || !std::isfinite(b.width[k]) || !(b.width[k] > T(0))) return false;

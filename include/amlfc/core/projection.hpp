@@ -33,7 +33,8 @@ template <typename T> inline bool gap_ok(T a, T b, T gap) {
 } // namespace detail
 
 /// Whether a bank already satisfies the bounds (and is finite).
-template <typename T, std::size_t N> inline bool satisfies(const GaussianBank<T, N>& g, const SetBounds<T>& b) {
+template <typename T, std::size_t N>
+inline bool satisfies(const GaussianBank<T, N>& g, const SetBounds<T>& b) {
   if (!(g.mean[0] >= b.mean_lo) || !(g.mean[N - 1] <= b.mean_hi)) return false;
   for (std::size_t k = 0; k < N; ++k) {
     if (!(g.width[k] >= b.width_min && g.width[k] <= b.width_max)) return false;
@@ -43,7 +44,8 @@ template <typename T, std::size_t N> inline bool satisfies(const GaussianBank<T,
 }
 
 /// Replaces each non-finite mean or width by its nominal value.
-template <typename T, std::size_t N> inline void restore_non_finite(GaussianBank<T, N>& g, const GaussianBank<T, N>& nominal) {
+template <typename T, std::size_t N>
+inline void restore_non_finite(GaussianBank<T, N>& g, const GaussianBank<T, N>& nominal) {
   for (std::size_t k = 0; k < N; ++k) {
     if (!std::isfinite(g.mean[k])) g.mean[k] = nominal.mean[k];
     if (!std::isfinite(g.width[k])) g.width[k] = nominal.width[k];
@@ -64,7 +66,8 @@ template <typename T, std::size_t N> inline bool project(GaussianBank<T, N>& g, 
     g.width[k] = w;
   }
   bool ordered = g.mean[0] >= b.mean_lo && g.mean[N - 1] <= b.mean_hi;
-  for (std::size_t k = 1; k < N && ordered; ++k) ordered = detail::gap_ok(g.mean[k - 1], g.mean[k], b.min_gap);
+  for (std::size_t k = 1; k < N && ordered; ++k)
+    ordered = detail::gap_ok(g.mean[k - 1], g.mean[k], b.min_gap);
   if (ordered) return moved;
 
   // Pool adjacent violators on z; each block holds its mean value and its length.
@@ -77,7 +80,8 @@ template <typename T, std::size_t N> inline bool project(GaussianBank<T, N>& g, 
     ++blocks;
     while (blocks > 1 && value[blocks - 2] > value[blocks - 1]) {
       const std::size_t n = count[blocks - 2] + count[blocks - 1];
-      value[blocks - 2] = (value[blocks - 2] * T(count[blocks - 2]) + value[blocks - 1] * T(count[blocks - 1])) / T(n);
+      value[blocks - 2] =
+          (value[blocks - 2] * T(count[blocks - 2]) + value[blocks - 1] * T(count[blocks - 1])) / T(n);
       count[blocks - 2] = n;
       --blocks;
     }

@@ -21,7 +21,7 @@ TEST(ToModel, DefaultControllerHasRangesAtTheOuterMeansAndSigmaWidthOverRootTwo)
   EXPECT_EQ(m.e.range_hi, 5);
   EXPECT_EQ(m.de.range_lo, -20);
   EXPECT_EQ(m.de.range_hi, 20);
-  const char *names[] = {"NB", "NS", "ZO", "PS", "PB"};
+  const char* names[] = {"NB", "NS", "ZO", "PS", "PB"};
   ASSERT_EQ(m.e.mfs.size(), 5u);
   ASSERT_EQ(m.de.mfs.size(), 5u);
   for (std::size_t k = 0; k < 5; ++k) {
@@ -38,7 +38,7 @@ TEST(ToModel, DefaultControllerHasRangesAtTheOuterMeansAndSigmaWidthOverRootTwo)
 TEST(ToModel, DefaultControllerOutputsAreTheFiveSingletonsAndTheRulesAreTable1) {
   const FisModel m = to_model(core::default_system<double>());
   const double z[] = {-1, -0.5, 0, 0.5, 1};
-  const char *names[] = {"NB", "NS", "ZO", "PS", "PB"};
+  const char* names[] = {"NB", "NS", "ZO", "PS", "PB"};
   ASSERT_EQ(m.u.mfs.size(), 5u);
   for (std::size_t k = 0; k < 5; ++k) {
     EXPECT_EQ(m.u.mfs[k].value, z[k]);
@@ -50,7 +50,7 @@ TEST(ToModel, DefaultControllerOutputsAreTheFiveSingletonsAndTheRulesAreTable1) 
   // Table 1 as the paper prints it, rows E, columns DE, 1 = NB .. 5 = PB.
   const int table1[5][5] = {
       {1, 1, 2, 2, 3}, {1, 2, 2, 3, 4}, {2, 2, 3, 4, 4}, {2, 3, 4, 4, 5}, {3, 4, 4, 5, 5}};
-  for (const Rule &r : m.rules) {
+  for (const Rule& r : m.rules) {
     EXPECT_EQ(r.out, table1[r.e_set - 1][r.de_set - 1]) << r.e_set << " " << r.de_set;
     EXPECT_EQ(r.weight, 1);
   }
@@ -62,7 +62,7 @@ TEST(ToModel, ZeroWeightCellsHaveNoRuleAndOtherWeightsAreKept) {
   s.weight[2][3] = 0.25;
   const FisModel m = to_model(s);
   EXPECT_EQ(m.rules.size(), 24u);
-  for (const Rule &r : m.rules) {
+  for (const Rule& r : m.rules) {
     EXPECT_FALSE(r.e_set == 1 && r.de_set == 1);
     if (r.e_set == 3 && r.de_set == 4) {
       EXPECT_EQ(r.weight, 0.25);
@@ -75,7 +75,7 @@ TEST(ToModel, WeightsAboveOneAreScaledByTheLargestWhichLeavesUUnchanged) {
   s.weight[1][1] = 4;
   s.weight[3][2] = 2;
   const FisModel m = to_model(s);
-  for (const Rule &r : m.rules) {
+  for (const Rule& r : m.rules) {
     EXPECT_LE(r.weight, 1);
     if (r.e_set == 2 && r.de_set == 2) {
       EXPECT_EQ(r.weight, 1);
@@ -95,8 +95,8 @@ TEST(ToModel, WeightsAboveOneAreScaledByTheLargestWhichLeavesUUnchanged) {
 
 TEST(ToModel, OtherThanFiveDistinctOutputsAreNamedU1ToUK) {
   auto s = core::default_system<double>();
-  for (auto &row : s.out)
-    for (double &z : row) z = z < 0 ? -0.75 : (z > 0 ? 0.75 : -0.0);
+  for (auto& row : s.out)
+    for (double& z : row) z = z < 0 ? -0.75 : (z > 0 ? 0.75 : -0.0);
   const FisModel m = to_model(s);
   ASSERT_EQ(m.u.mfs.size(), 3u); // -0 and 0 are one value
   EXPECT_EQ(m.u.mfs[0].name, "u1");
@@ -110,7 +110,7 @@ TEST(ToModel, OtherThanFiveDistinctOutputsAreNamedU1ToUK) {
 
 TEST(ToModel, OneDistinctOutputWidensTheRangeByOneEachSide) {
   auto s = core::default_system<double>();
-  for (auto &row : s.out) row.fill(0.3);
+  for (auto& row : s.out) row.fill(0.3);
   const FisModel m = to_model(s);
   ASSERT_EQ(m.u.mfs.size(), 1u);
   EXPECT_EQ(m.u.mfs[0].name, "u1");

@@ -24,17 +24,17 @@ FisModel small_model() {
 }
 
 /// Eq. 4 with gaussmf memberships, straight from the model: no shift, no cells.
-double by_hand(const FisModel &m, double e, double de) {
-  const auto clamp = [](double x, const Input &in) {
+double by_hand(const FisModel& m, double e, double de) {
+  const auto clamp = [](double x, const Input& in) {
     return std::fmin(std::fmax(x, in.range_lo), in.range_hi);
   };
-  const auto gauss = [](const GaussMf &mf, double x) {
+  const auto gauss = [](const GaussMf& mf, double x) {
     return std::exp(-(x - mf.center) * (x - mf.center) / (2 * mf.sigma * mf.sigma));
   };
   e = clamp(e, m.e);
   de = clamp(de, m.de);
   double num = 0, den = 0;
-  for (const Rule &r : m.rules) {
+  for (const Rule& r : m.rules) {
     const double w = r.weight * gauss(m.e.mfs[static_cast<std::size_t>(r.e_set - 1)], e) *
                      gauss(m.de.mfs[static_cast<std::size_t>(r.de_set - 1)], de);
     num += w * m.u.mfs[static_cast<std::size_t>(r.out - 1)].value;
@@ -144,10 +144,10 @@ TEST(Evaluator, CopiesEvaluateAlike) {
 }
 
 /// The FisError of building an Evaluator; fails the test when there is none.
-FisError refusal(const FisModel &m) {
+FisError refusal(const FisModel& m) {
   try {
     Evaluator{m};
-  } catch (const FisError &e) {
+  } catch (const FisError& e) {
     return e;
   }
   ADD_FAILURE() << "accepted";
@@ -156,27 +156,27 @@ FisError refusal(const FisModel &m) {
 
 TEST(Evaluator, RefusesModelsOutsideTheSubsetAtLineZero) {
   struct Case {
-    void (*edit)(FisModel &);
-    const char *phrase;
+    void (*edit)(FisModel&);
+    const char* phrase;
   };
   const Case cases[] = {
-      {[](FisModel &m) { m.e.mfs[0].sigma = 0; }, "input 1 MF 1: sigma must be > 0, got 0"},
-      {[](FisModel &m) { m.de.mfs[1].sigma = std::numeric_limits<double>::quiet_NaN(); },
+      {[](FisModel& m) { m.e.mfs[0].sigma = 0; }, "input 1 MF 1: sigma must be > 0, got 0"},
+      {[](FisModel& m) { m.de.mfs[1].sigma = std::numeric_limits<double>::quiet_NaN(); },
        "input 2 MF 2: sigma nan is not finite"},
-      {[](FisModel &m) { m.de.mfs[1].sigma = 1.5e308; }, "input 2 MF 2: sigma 1.5e+308 is too large"},
-      {[](FisModel &m) { m.e.mfs[1].center = -1; },
+      {[](FisModel& m) { m.de.mfs[1].sigma = 1.5e308; }, "input 2 MF 2: sigma 1.5e+308 is too large"},
+      {[](FisModel& m) { m.e.mfs[1].center = -1; },
        "input 1: center -1 of MF 2 is not greater than center -1 of MF 1"},
-      {[](FisModel &m) { m.e.mfs.resize(1); }, "input 1 has 1 sets: between 2 and 9 are supported"},
-      {[](FisModel &m) { m.de.mfs.resize(10, m.de.mfs[0]); }, "input 2 has 10 sets"},
-      {[](FisModel &m) { m.e.range_hi = m.e.range_lo; }, "input 1: Range [-1 -1] is empty: lo must be < hi"},
-      {[](FisModel &m) { m.u.mfs.clear(); }, "the output has no MF"},
-      {[](FisModel &m) { m.u.mfs[1].value = std::numeric_limits<double>::infinity(); },
+      {[](FisModel& m) { m.e.mfs.resize(1); }, "input 1 has 1 sets: between 2 and 9 are supported"},
+      {[](FisModel& m) { m.de.mfs.resize(10, m.de.mfs[0]); }, "input 2 has 10 sets"},
+      {[](FisModel& m) { m.e.range_hi = m.e.range_lo; }, "input 1: Range [-1 -1] is empty: lo must be < hi"},
+      {[](FisModel& m) { m.u.mfs.clear(); }, "the output has no MF"},
+      {[](FisModel& m) { m.u.mfs[1].value = std::numeric_limits<double>::infinity(); },
        "output MF 2: value inf is not finite"},
-      {[](FisModel &m) { m.rules[1].de_set = 3; }, "rule 2: input 2 index 3 is out of range 1..2"},
-      {[](FisModel &m) { m.rules[2].out = -1; }, "rule 3: output index -1 (NOT 1) is not supported"},
-      {[](FisModel &m) { m.rules[0].weight = 2; }, "rule 1: weight 2 is outside [0, 1]"},
+      {[](FisModel& m) { m.rules[1].de_set = 3; }, "rule 2: input 2 index 3 is out of range 1..2"},
+      {[](FisModel& m) { m.rules[2].out = -1; }, "rule 3: output index -1 (NOT 1) is not supported"},
+      {[](FisModel& m) { m.rules[0].weight = 2; }, "rule 1: weight 2 is outside [0, 1]"},
   };
-  for (const Case &c : cases) {
+  for (const Case& c : cases) {
     FisModel m = small_model();
     c.edit(m);
     const FisError e = refusal(m);

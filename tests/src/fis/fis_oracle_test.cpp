@@ -51,17 +51,17 @@ const std::string kData = AMLFC_TEST_DATA_DIR;
 
 // --- fuzzylite ---------------------------------------------------------------------------------
 
-std::unique_ptr<fl::Engine> fuzzylite_from_fis(const std::string &text) {
+std::unique_ptr<fl::Engine> fuzzylite_from_fis(const std::string& text) {
   std::unique_ptr<fl::Engine> engine(fl::FisImporter().fromString(text));
-  for (fl::InputVariable *v : engine->inputVariables()) v->setLockValueInRange(true);
+  for (fl::InputVariable* v : engine->inputVariables()) v->setLockValueInRange(true);
   return engine;
 }
 
-std::unique_ptr<fl::Engine> fuzzylite_from_fll(const std::string &text) {
+std::unique_ptr<fl::Engine> fuzzylite_from_fll(const std::string& text) {
   return std::unique_ptr<fl::Engine>(fl::FllImporter().fromString(text));
 }
 
-double fuzzylite_u(fl::Engine &engine, double e, double de) {
+double fuzzylite_u(fl::Engine& engine, double e, double de) {
   engine.getInputVariable(0)->setValue(e);
   engine.getInputVariable(1)->setValue(de);
   engine.process();
@@ -76,17 +76,17 @@ struct Point {
 
 /// Every pair of special values (centers, Range ends, just beyond them) and random points over
 /// the Range widened by half its width on each side, so that many lie outside it.
-std::vector<Point> test_points(const FisModel &m, std::mt19937 &rng) {
-  const auto specials = [](const Input &in) {
+std::vector<Point> test_points(const FisModel& m, std::mt19937& rng) {
+  const auto specials = [](const Input& in) {
     const double w = in.range_hi - in.range_lo;
     std::vector<double> v = {in.range_lo, in.range_hi, in.range_lo - 0.2 * w, in.range_hi + 0.2 * w};
-    for (const GaussMf &mf : in.mfs) v.push_back(mf.center);
+    for (const GaussMf& mf : in.mfs) v.push_back(mf.center);
     return v;
   };
   std::vector<Point> out;
   for (double e : specials(m.e))
     for (double de : specials(m.de)) out.push_back({e, de});
-  const auto widened = [](const Input &in) {
+  const auto widened = [](const Input& in) {
     const double w = in.range_hi - in.range_lo;
     return std::uniform_real_distribution<double>(in.range_lo - 0.5 * w, in.range_hi + 0.5 * w);
   };
@@ -97,15 +97,15 @@ std::vector<Point> test_points(const FisModel &m, std::mt19937 &rng) {
 
 /// log of the strongest rule's activation w * A(e) * B(de) at the clamped inputs, from the model
 /// (gaussmf as MATLAB defines it), independent of the core.
-double strongest_log_activation(const FisModel &m, double e, double de) {
+double strongest_log_activation(const FisModel& m, double e, double de) {
   e = std::clamp(e, m.e.range_lo, m.e.range_hi);
   de = std::clamp(de, m.de.range_lo, m.de.range_hi);
-  const auto log_gauss = [](const GaussMf &mf, double x) {
+  const auto log_gauss = [](const GaussMf& mf, double x) {
     const double z = (x - mf.center) / mf.sigma;
     return -0.5 * z * z;
   };
   double best = -std::numeric_limits<double>::infinity();
-  for (const Rule &r : m.rules) {
+  for (const Rule& r : m.rules) {
     if (r.weight <= 0) continue;
     best = std::max(best, std::log(r.weight) + log_gauss(m.e.mfs[static_cast<std::size_t>(r.e_set - 1)], e) +
                               log_gauss(m.de.mfs[static_cast<std::size_t>(r.de_set - 1)], de));
@@ -120,7 +120,7 @@ struct Stats {
   int outside = 0; // compared points with an input outside its Range
   int failures = 0;
   double weakest = 0; // the lowest strongest-rule log activation among compared points
-  void add(const Stats &s) {
+  void add(const Stats& s) {
     weakest = std::min(weakest, s.weakest);
     max_diff = std::max(max_diff, s.max_diff);
     compared += s.compared;
@@ -131,10 +131,10 @@ struct Stats {
 };
 
 /// Our Evaluator on `m` against fuzzylite's engine at every point.
-Stats compare(const FisModel &m, fl::Engine &engine, const std::vector<Point> &points) {
+Stats compare(const FisModel& m, fl::Engine& engine, const std::vector<Point>& points) {
   const Evaluator eval(m);
   Stats st;
-  for (const Point &p : points) {
+  for (const Point& p : points) {
     const Evaluation ours = eval(p.e, p.de);
     const double strongest = strongest_log_activation(m, p.e, p.de);
     if (strongest < kLogFloor) {
@@ -159,7 +159,7 @@ Stats compare(const FisModel &m, fl::Engine &engine, const std::vector<Point> &p
   return st;
 }
 
-void report(const char *what, int models, const Stats &st) {
+void report(const char* what, int models, const Stats& st) {
   std::printf(
       "[ oracle   ] %s: %d model(s), %d points compared (%d outside the Range, strongest rule down to "
       "e^%.0f), %d skipped, max |dU| = %.3g\n",
@@ -169,7 +169,7 @@ void report(const char *what, int models, const Stats &st) {
 // --- generated models --------------------------------------------------------------------------
 
 /// Names that a .fis file holds but that are not fuzzylite identifiers, or collide once sanitized.
-const char *const kAwkwardNames[] = {"N B", "very", "",     "x-1", "and",       "NB",
+const char* const kAwkwardNames[] = {"N B", "very", "",     "x-1", "and",       "NB",
                                      "NB",  "1st",  "ZO.5", "if",  "n\xC3\xA9g"};
 
 struct Generator {
@@ -179,7 +179,7 @@ struct Generator {
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
   int integer(int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
   bool chance(double p) { return uniform(0, 1) < p; }
-  std::string name(const std::string &plain, int k) {
+  std::string name(const std::string& plain, int k) {
     if (!awkward_names) return plain + std::to_string(k);
     return kAwkwardNames[static_cast<std::size_t>(
         integer(0, static_cast<int>(std::size(kAwkwardNames)) - 1))];
@@ -188,7 +188,7 @@ struct Generator {
   /// 2..9 sets with random increasing centers on a random scale (0.01 to 100 units), sigmas from
   /// 0.25 to 1.5 times the gap to the nearest neighbour, a fraction `narrow` of them from
   /// `narrowest` to 0.12 times it, and a Range at the outer centers, beyond them or inside them.
-  Input input(const std::string &var, double narrow, double narrowest) {
+  Input input(const std::string& var, double narrow, double narrowest) {
     Input in;
     in.name = awkward_names ? name("", 0) : var;
     const int n = integer(static_cast<int>(kMinSets), static_cast<int>(kMaxSets));
@@ -217,13 +217,13 @@ struct Generator {
 
   double weight() { return chance(0.5) ? 1.0 : 1.0 - uniform(0, 1); } // in (0, 1]
 
-  Rule rule(const FisModel &m, int i, int j) {
+  Rule rule(const FisModel& m, int i, int j) {
     return {i, j, integer(1, static_cast<int>(m.u.mfs.size())), weight()};
   }
 
   /// Rules of three kinds in turn: every cell once plus duplicates; a random subset of the cells;
   /// a random list with repeats. Shuffled, so duplicates are not adjacent.
-  std::vector<Rule> rules(const FisModel &m, int index) {
+  std::vector<Rule> rules(const FisModel& m, int index) {
     const int ne = static_cast<int>(m.e.mfs.size()), nde = static_cast<int>(m.de.mfs.size());
     std::vector<Rule> out;
     switch (index % 3) {
@@ -265,7 +265,7 @@ struct Generator {
     }
     const auto [lo, hi] =
         std::minmax_element(m.u.mfs.begin(), m.u.mfs.end(),
-                            [](const ConstantMf &a, const ConstantMf &b) { return a.value < b.value; });
+                            [](const ConstantMf& a, const ConstantMf& b) { return a.value < b.value; });
     m.u.range_lo = lo->value - 1;
     m.u.range_hi = hi->value + 1;
     m.rules = rules(m, index);
@@ -284,7 +284,7 @@ bool same_bits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
-void expect_same(const Input &a, const Input &b) {
+void expect_same(const Input& a, const Input& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_TRUE(same_bits(a.range_lo, b.range_lo));
   EXPECT_TRUE(same_bits(a.range_hi, b.range_hi));
@@ -297,7 +297,7 @@ void expect_same(const Input &a, const Input &b) {
 }
 
 /// parse(write(m)) == m, every double to the bit.
-void expect_same(const FisModel &a, const FisModel &b) {
+void expect_same(const FisModel& a, const FisModel& b) {
   EXPECT_EQ(a.name, b.name);
   expect_same(a.e, b.e);
   expect_same(a.de, b.de);
@@ -318,7 +318,7 @@ void expect_same(const FisModel &a, const FisModel &b) {
   }
 }
 
-std::string slurp(const std::string &path) {
+std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -386,7 +386,7 @@ TEST_F(Oracle, DefaultControllerMatchesFuzzyliteThroughFis) {
 TEST_F(Oracle, DefaultControllerMatchesFuzzyliteThroughFll) {
   const FisModel m = to_model(core::default_system<double>());
   auto engine = fuzzylite_from_fll(write_fll(m));
-  for (const fl::InputVariable *v : engine->inputVariables()) EXPECT_TRUE(v->isLockValueInRange());
+  for (const fl::InputVariable* v : engine->inputVariables()) EXPECT_TRUE(v->isLockValueInRange());
   const Stats st = compare(m, *engine, test_points(m, rng));
   report("default controller, .fll", 1, st);
   EXPECT_EQ(st.skipped, 0);
@@ -397,7 +397,7 @@ TEST_F(Oracle, DefaultControllerMatchesFuzzyliteThroughFll) {
 TEST_F(Oracle, GeneratedFisFilesMatchFuzzylite) {
   Stats all;
   int total = 0;
-  for (const FisModel &m : generated_models(false)) {
+  for (const FisModel& m : generated_models(false)) {
     SCOPED_TRACE(m.name);
     const std::string text = write_fis(m);
     auto engine = fuzzylite_from_fis(text);
@@ -421,14 +421,14 @@ TEST_F(Oracle, GeneratedFisFilesMatchFuzzylite) {
 TEST_F(Oracle, GeneratedFllFilesMatchFuzzyliteWithAwkwardNames) {
   Stats all;
   int total = 0;
-  for (const FisModel &m : generated_models(true)) {
+  for (const FisModel& m : generated_models(true)) {
     SCOPED_TRACE(m.name);
     auto engine = fuzzylite_from_fll(write_fll(m));
     std::string why;
     ASSERT_TRUE(engine->isReady(&why)) << why;
-    for (const fl::InputVariable *v : engine->inputVariables()) EXPECT_TRUE(v->isLockValueInRange());
+    for (const fl::InputVariable* v : engine->inputVariables()) EXPECT_TRUE(v->isLockValueInRange());
     ASSERT_EQ(engine->getRuleBlock(0)->numberOfRules(), m.rules.size());
-    for (const fl::Rule *r : engine->getRuleBlock(0)->rules()) ASSERT_TRUE(r->isLoaded()) << r->getText();
+    for (const fl::Rule* r : engine->getRuleBlock(0)->rules()) ASSERT_TRUE(r->isLoaded()) << r->getText();
     const std::vector<Point> points = test_points(m, rng);
     const Stats st = compare(m, *engine, points);
     EXPECT_GE(st.compared, 1000);
@@ -443,7 +443,7 @@ TEST_F(Oracle, GeneratedFllFilesMatchFuzzyliteWithAwkwardNames) {
 
 TEST_F(Oracle, GeneratedModelsRoundTripExactly) {
   for (bool awkward : {false, true})
-    for (const FisModel &m : generated_models(awkward)) {
+    for (const FisModel& m : generated_models(awkward)) {
       SCOPED_TRACE(m.name);
       const std::string text = write_fis(m);
       expect_same(parse_fis(text, m.name + ".fis"), m);
@@ -456,18 +456,18 @@ TEST_F(Oracle, GeneratedModelsAreVaried) {
   // weights below 1, narrow sets.
   std::vector<bool> counts(kMaxSets + 1, false);
   int incomplete = 0, shared = 0, weighted = 0, narrow = 0;
-  for (const FisModel &m : generated_models(false)) {
+  for (const FisModel& m : generated_models(false)) {
     counts[m.e.mfs.size()] = counts[m.de.mfs.size()] = true;
     std::vector<int> per_cell(m.e.mfs.size() * m.de.mfs.size(), 0);
     bool below_one = false;
-    for (const Rule &r : m.rules) {
+    for (const Rule& r : m.rules) {
       ++per_cell[static_cast<std::size_t>((r.e_set - 1) * static_cast<int>(m.de.mfs.size()) + r.de_set - 1)];
       below_one |= r.weight < 1;
     }
     incomplete += std::count(per_cell.begin(), per_cell.end(), 0) > 0;
     shared += std::count_if(per_cell.begin(), per_cell.end(), [](int n) { return n > 1; }) > 0;
     weighted += below_one;
-    for (const auto *in : {&m.e, &m.de})
+    for (const auto* in : {&m.e, &m.de})
       for (std::size_t k = 0; k + 1 < in->mfs.size(); ++k)
         narrow += in->mfs[k].sigma < 0.15 * (in->mfs[k + 1].center - in->mfs[k].center);
   }
@@ -481,7 +481,7 @@ TEST_F(Oracle, GeneratedModelsAreVaried) {
 TEST_F(Oracle, HandWrittenFilesMatchFuzzylite) {
   Stats all;
   int files = 0;
-  for (const char *name : {"3x3.fis", "7x9.fis", "base_3x2.fis", "fuzzylite_export.fis", "tolerant.fis"}) {
+  for (const char* name : {"3x3.fis", "7x9.fis", "base_3x2.fis", "fuzzylite_export.fis", "tolerant.fis"}) {
     SCOPED_TRACE(name);
     const std::string path = kData + "/fis/" + name;
     const FisModel m = read_fis(path);

@@ -18,7 +18,7 @@ namespace {
 
 const std::string kData = AMLFC_TEST_DATA_DIR;
 
-std::string slurp(const std::string &path) {
+std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -26,10 +26,10 @@ std::string slurp(const std::string &path) {
 }
 
 /// The first FisError of parsing `text`; fails the test when there is none.
-FisError parse_error(const std::string &text, const std::string &file = "t.fis") {
+FisError parse_error(const std::string& text, const std::string& file = "t.fis") {
   try {
     parse_fis(text, file);
-  } catch (const FisError &e) {
+  } catch (const FisError& e) {
     return e;
   }
   ADD_FAILURE() << "no FisError for:\n" << text;
@@ -125,7 +125,7 @@ TEST(ReadFis, MissingFileIsLineZeroAndSaysItCannotBeRead) {
   try {
     read_fis(path);
     FAIL() << "no FisError";
-  } catch (const FisError &e) {
+  } catch (const FisError& e) {
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 0);
     EXPECT_NE(e.message().find("cannot be read"), std::string::npos) << e.message();
@@ -136,7 +136,7 @@ TEST(ReadFis, DirectoryCannotBeRead) {
   try {
     read_fis(kData + "/fis");
     FAIL() << "no FisError";
-  } catch (const FisError &e) {
+  } catch (const FisError& e) {
     EXPECT_EQ(e.line(), 0);
     EXPECT_NE(e.message().find("cannot be read"), std::string::npos) << e.message();
   }
@@ -154,7 +154,7 @@ struct Expectation {
   std::string phrase;
 };
 
-Expectation expectation_of(const std::string &path) {
+Expectation expectation_of(const std::string& path) {
   std::ifstream in(path);
   std::string first;
   std::getline(in, first);
@@ -166,11 +166,11 @@ Expectation expectation_of(const std::string &path) {
 
 TEST(ReadFis, EveryMalformedFileIsRefusedAtItsLineWithItsReason) {
   std::vector<std::filesystem::path> files;
-  for (const auto &entry : std::filesystem::directory_iterator(kData + "/bad/fis"))
+  for (const auto& entry : std::filesystem::directory_iterator(kData + "/bad/fis"))
     if (entry.path().extension() == ".fis") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 15u);
-  for (const auto &path : files) {
+  for (const auto& path : files) {
     SCOPED_TRACE(path.filename().string());
     const Expectation want = expectation_of(path.string());
     ASSERT_GE(want.line, 0) << "the first line must be '% expect: line N: PHRASE'";
@@ -178,7 +178,7 @@ TEST(ReadFis, EveryMalformedFileIsRefusedAtItsLineWithItsReason) {
       const FisModel m = read_fis(path.string());
       const Evaluator eval(m); // a model the parser let through must still be refused here
       ADD_FAILURE() << "accepted";
-    } catch (const FisError &e) {
+    } catch (const FisError& e) {
       EXPECT_EQ(e.file(), path.string());
       EXPECT_EQ(e.line(), want.line) << e.what();
       EXPECT_NE(e.message().find(want.phrase), std::string::npos) << e.what();

@@ -22,15 +22,15 @@
 namespace amlfc::fis {
 namespace {
 
-std::vector<std::string> lines_of(const std::string &text) {
+std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) out.push_back(line);
   return out;
 }
 
-bool has_line(const std::string &text, const std::string &line) {
-  for (const auto &l : lines_of(text))
+bool has_line(const std::string& text, const std::string& line) {
+  for (const auto& l : lines_of(text))
     if (l == line) return true;
   return false;
 }
@@ -52,7 +52,7 @@ FisModel small_model() {
 
 TEST(WriteFis, DefaultControllerHasTheSugenoHeaderAndFullPrecision) {
   const std::string text = write_fis(to_model(core::default_system<double>()));
-  for (const char *line : {"[System]",
+  for (const char* line : {"[System]",
                            "Name='amlfc'",
                            "Type='sugeno'",
                            "Version=2.0",
@@ -84,7 +84,7 @@ TEST(WriteFis, DefaultControllerHasTheSugenoHeaderAndFullPrecision) {
   // sigma = 1.5 / sqrt(2), written so that it reads back to the same double.
   const auto lines = lines_of(text);
   const auto mf1 = std::find_if(lines.begin(), lines.end(),
-                                [](const std::string &l) { return l.starts_with("MF1='NB':'gaussmf',["); });
+                                [](const std::string& l) { return l.starts_with("MF1='NB':'gaussmf',["); });
   ASSERT_NE(mf1, lines.end());
   const double sigma = std::strtod(mf1->c_str() + std::string("MF1='NB':'gaussmf',[").size(), nullptr);
   EXPECT_TRUE(same_bits(sigma, 1.5 / std::numbers::sqrt2)) << *mf1;
@@ -121,7 +121,7 @@ TEST(WriteFis, RefusesAModelOutsideTheSubset) {
   try {
     write_fis(m);
     FAIL() << "no FisError";
-  } catch (const FisError &e) {
+  } catch (const FisError& e) {
     EXPECT_EQ(e.line(), 0);
     EXPECT_EQ(e.message(), "input 1 MF 2: sigma must be > 0, got 0");
   }
@@ -142,7 +142,7 @@ TEST(WriteFis, RefusesANameAFisFileCannotHold) {
 
 TEST(WriteFll, DefaultControllerHasTheTakagiSugenoBlocks) {
   const std::string text = write_fll(to_model(core::default_system<double>()));
-  for (const char *line : {"Engine: amlfc",
+  for (const char* line : {"Engine: amlfc",
                            "InputVariable: e",
                            "  range: -5 5",
                            "  lock-range: true",
@@ -195,7 +195,7 @@ TEST(WriteFll, SanitizesNamesIntoUniqueFuzzyliteIdentifiers) {
   std::string why;
   ASSERT_TRUE(engine->isReady(&why)) << why;
   ASSERT_EQ(engine->getRuleBlock(0)->numberOfRules(), 4u);
-  for (const fl::Rule *r : engine->getRuleBlock(0)->rules()) EXPECT_TRUE(r->isLoaded()) << r->getText();
+  for (const fl::Rule* r : engine->getRuleBlock(0)->rules()) EXPECT_TRUE(r->isLoaded()) << r->getText();
   EXPECT_EQ(engine->getOutputVariable(0)->getTerm(2)->getName(), "NB_3");
 }
 
