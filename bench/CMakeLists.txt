@@ -1,0 +1,16 @@
+# amlfc_bench: ns per evaluation of the default 25-rule FIS by fuzzylite and by core, and ns per
+# complete AMLFC step. Run by `make bench`; the numbers live in docs/PERFORMANCE.md.
+find_package(benchmark REQUIRED)
+if(NOT FUZZYLITE_INCLUDE_DIR OR NOT FUZZYLITE_LIBRARY)
+  message(FATAL_ERROR "fuzzylite not found: install Debian's libfuzzylite-dev (make deps does)")
+endif()
+
+add_executable(amlfc_bench
+  main.cpp
+  fuzzylite_engine.cpp
+  fuzzylite_bench.cpp
+  inference_bench.cpp
+  amlfc_step_bench.cpp)
+target_include_directories(amlfc_bench SYSTEM PRIVATE ${FUZZYLITE_INCLUDE_DIR})
+target_link_libraries(amlfc_bench PRIVATE amlfc_core benchmark::benchmark ${FUZZYLITE_LIBRARY})
+target_compile_options(amlfc_bench PRIVATE ${AMLFC_WARNINGS})

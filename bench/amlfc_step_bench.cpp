@@ -1,0 +1,57 @@
+/// ns per complete AMLFC step (inference, gradient, rates, update, projection), in double and
+/// float, in the default mode and the paper_literal mode. See amlfc_workload.hpp for the workload.
+
+#include "amlfc_workload.hpp"
+
+#include <benchmark/benchmark.h>
+
+namespace amlfc::bench {
+namespace {
+
+template <typename T, bool PaperLiteral> void BM_amlfc_step(benchmark::State& state) {
+  auto params = amlfc_bench_params<T>(PaperLiteral);
+  auto st = core::initial_state(params);
+  // Parameters and state live in memory, as on the target (see inference_bench.cpp).
+  auto* params_ptr = &params;
+  auto* st_ptr = &st;
+  benchmark::DoNotOptimize(params_ptr);
+  benchmark::DoNotOptimize(st_ptr);
+  const auto& in = inputs<T>();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    auto out = core::step(*params_ptr, *st_ptr, in.e_deg[k], in.de_dps[k]); // no telemetry
+    benchmark::DoNotOptimize(out);
+    k = next_index(k);
+    if (k % kResetSteps == 0) *st_ptr = core::initial_state(*params_ptr); // 1 step in 256
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+/// The same with the telemetry filled in, as the simulator and the reports run it.
+template <typename T> void BM_amlfc_step_telemetry(benchmark::State& state) {
+  auto params = amlfc_bench_params<T>(false);
+  auto st = core::initial_state(params);
+  core::AmlfcTelemetry<T, 5, 5> tel{};
+  auto* params_ptr = &params;
+  auto* st_ptr = &st;
+  benchmark::DoNotOptimize(params_ptr);
+  benchmark::DoNotOptimize(st_ptr);
+  const auto& in = inputs<T>();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    auto out = core::step(*params_ptr, *st_ptr, in.e_deg[k], in.de_dps[k], &tel);
+    benchmark::DoNotOptimize(out);
+    benchmark::DoNotOptimize(tel);
+    k = next_index(k);
+    if (k % kResetSteps == 0) *st_ptr = core::initial_state(*params_ptr);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
+BENCHMARK(BM_amlfc_step<double, false>)->Name("BM_amlfc_step<double>");
+BENCHMARK(BM_amlfc_step<float, false>)->Name("BM_amlfc_step<float>");
+BENCHMARK(BM_amlfc_step<double, true>)->Name("BM_amlfc_step_paper_literal<double>");
+BENCHMARK(BM_amlfc_step<float, true>)->Name("BM_amlfc_step_paper_literal<float>");
+BENCHMARK(BM_amlfc_step_telemetry<double>)->Name("BM_amlfc_step_telemetry<double>");
+
+} // namespace
+} // namespace amlfc::bench
