@@ -85,7 +85,7 @@ inline bool add_step(GaussianBank<T, N>& next, const GaussianBank<T, N>& g, T km
   for (std::size_t k = 0; k < N; ++k) {
     next.mean[k] += km * g.mean[k];
     next.width[k] += kv * g.width[k];
-    finite = finite && std::isfinite(next.mean[k]) && std::isfinite(next.width[k]);
+    finite &= std::isfinite(next.mean[k]) & std::isfinite(next.width[k]); // no early exit: no branch
   }
   return finite;
 }
@@ -105,11 +105,12 @@ inline bool repair(const AmlfcParams<T, NE, NDE>& p, FuzzySystem<T, NE, NDE>& s)
 
 /// Keeps the new parameters if finite, projected onto the invariants.
 template <typename T, std::size_t NE, std::size_t NDE>
-inline void commit(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st,
-                   FuzzySystem<T, NE, NDE>& next, bool finite, AmlfcTelemetry<T, NE, NDE>& tel) {
+inline void commit(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st, GaussianBank<T, NE>& next_e,
+                   GaussianBank<T, NDE>& next_de, bool finite, AmlfcTelemetry<T, NE, NDE>& tel) {
   if (!finite) return; // a non-finite step is dropped whole: the old parameters stay
-  tel.projected = project(next.e, p.e_bounds) | project(next.de, p.de_bounds);
-  st.sys = next;
+  tel.projected = project(next_e, p.e_bounds) | project(next_de, p.de_bounds);
+  st.sys.e = next_e; // only the sets adapt: the rule table is not copied
+  st.sys.de = next_de;
   tel.applied = true;
 }
 
@@ -153,34 +154,28 @@ inline void step_literal(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE
   tel.beta_m = st.beta_m;
   tel.beta_v = st.beta_v;
   tel.bound_m = tel.bound_v = std::numeric_limits<T>::infinity(); // not enforced as printed
-  auto next = s;
+  auto next_e = s.e;
+  auto next_de = s.de;
   const T km = st.beta_m * pe, kv = st.beta_v * pe * pe;
-  next.e.mean[x] += km * q1;
-  next.e.mean[x + 1] += km * q2;
-  next.de.mean[y] += km * q6;
-  next.de.mean[y + 1] += km * q7;
-  next.e.width[x] += kv * r1;
-  next.e.width[x + 1] += kv * r2;
-  next.de.width[y] += kv * r6;
-  next.de.width[y + 1] += kv * r7;
-  const bool finite = std::isfinite(next.e.mean[x]) && std::isfinite(next.e.mean[x + 1]) &&
-                      std::isfinite(next.de.mean[y]) && std::isfinite(next.de.mean[y + 1]) &&
-                      std::isfinite(next.e.width[x]) && std::isfinite(next.e.width[x + 1]) &&
-                      std::isfinite(next.de.width[y]) && std::isfinite(next.de.width[y + 1]);
-  commit(p, st, next, finite && pe != T(0), tel);
+  next_e.mean[x] += km * q1;
+  next_e.mean[x + 1] += km * q2;
+  next_de.mean[y] += km * q6;
+  next_de.mean[y + 1] += km * q7;
+  next_e.width[x] += kv * r1;
+  next_e.width[x + 1] += kv * r2;
+  next_de.width[y] += kv * r6;
+  next_de.width[y + 1] += kv * r7;
+  const bool finite = std::isfinite(next_e.mean[x]) && std::isfinite(next_e.mean[x + 1]) &&
+                      std::isfinite(next_de.mean[y]) && std::isfinite(next_de.mean[y + 1]) &&
+                      std::isfinite(next_e.width[x]) && std::isfinite(next_e.width[x + 1]) &&
+                      std::isfinite(next_de.width[y]) && std::isfinite(next_de.width[y + 1]);
+  commit(p, st, next_e, next_de, finite && pe != T(0), tel);
 }
 
-} // namespace detail
-
-/// One AMLFC step: U from e (deg) and de (deg/s), then one adaptation of the means and widths.
-/// Precondition: valid_params(p). The returned U is computed with the parameters on entry; it is
-/// 0 with status != ok for a non-finite input, and then nothing adapts.
+/// The body of step(), writing a fresh `tel`.
 template <typename T, std::size_t NE, std::size_t NDE>
-inline ControlOutput<T> step(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st, T e_deg, T de_dps,
-                             AmlfcTelemetry<T, NE, NDE>* out_tel = nullptr) {
-  AmlfcTelemetry<T, NE, NDE> tel_local;
-  auto& tel = out_tel ? *out_tel : tel_local;
-  tel = AmlfcTelemetry<T, NE, NDE>{};
+inline ControlOutput<T> step_into(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st, T e_deg,
+                                  T de_dps, AmlfcTelemetry<T, NE, NDE>& tel) {
   tel.repaired = detail::repair(p, st.sys);
   tel.inf = evaluate(st.sys, e_deg, de_dps, p.paper_literal ? Path::active_cell : p.path);
   tel.beta_m = st.beta_m;
@@ -217,10 +212,27 @@ inline ControlOutput<T> step(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE,
   tel.beta_m = detail::min_of(st.beta_m, target_m);
   tel.beta_v = detail::min_of(st.beta_v, target_v);
   if (!(tel.beta_m > T(0) || tel.beta_v > T(0)) || pe == T(0)) return out;
-  auto next = st.sys;
-  const bool finite = detail::add_step(next.e, g.e, tel.beta_m * pe, tel.beta_v * pe) &
-                      detail::add_step(next.de, g.de, tel.beta_m * pe, tel.beta_v * pe);
-  detail::commit(p, st, next, finite, tel);
+  auto next_e = st.sys.e;
+  auto next_de = st.sys.de;
+  const bool finite = detail::add_step(next_e, g.e, tel.beta_m * pe, tel.beta_v * pe) &
+                      detail::add_step(next_de, g.de, tel.beta_m * pe, tel.beta_v * pe);
+  commit(p, st, next_e, next_de, finite, tel);
+  return out;
+}
+
+} // namespace detail
+
+/// One AMLFC step: U from e (deg) and de (deg/s), then one adaptation of the means and widths.
+/// Precondition: valid_params(p). The returned U is computed with the parameters on entry; it is
+/// 0 with status != ok for a non-finite input, and then nothing adapts.
+template <typename T, std::size_t NE, std::size_t NDE>
+inline ControlOutput<T> step(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st, T e_deg, T de_dps,
+                             AmlfcTelemetry<T, NE, NDE>* out_tel = nullptr) {
+  // The telemetry is built in a local and copied out only when asked for: written through a
+  // pointer that may be null, none of its stores could be dropped (docs/PERFORMANCE.md).
+  AmlfcTelemetry<T, NE, NDE> tel;
+  const ControlOutput<T> out = detail::step_into(p, st, e_deg, de_dps, tel);
+  if (out_tel) *out_tel = tel;
   return out;
 }
 

@@ -130,19 +130,19 @@ inline T log_membership(const GaussianBank<T, N>& b, std::size_t k, T x) {
 /// Every set's log membership, and the largest.
 template <typename T, std::size_t N>
 inline T log_memberships(const GaussianBank<T, N>& b, T x, std::array<T, N>& a) {
+  for (std::size_t k = 0; k < N; ++k) a[k] = log_membership(b, k, x); // apart: the divisions vectorise
   T best = -std::numeric_limits<T>::infinity();
-  for (std::size_t k = 0; k < N; ++k) {
-    a[k] = log_membership(b, k, x);
-    best = a[k] > best ? a[k] : best;
-  }
+  for (std::size_t k = 0; k < N; ++k) best = a[k] > best ? a[k] : best;
   return best;
 }
 
 /// Index c in [0, N-2] of the pair of sets that brackets x: m_c < x <= m_{c+1}, with x == m_0 in
 /// pair 0 (the paper's "E > m1 && E <= m2" leaves x == m_0 in no pair after the clamp).
 template <typename T, std::size_t N> inline std::uint8_t bracket(const GaussianBank<T, N>& b, T x) {
+  // Counted, not searched: the means increase, so c = #{k in 1..N-2 : x > m_k}. No data-dependent
+  // branch to mispredict.
   std::size_t c = 0;
-  while (c + 2 < N && x > b.mean[c + 1]) ++c;
+  for (std::size_t k = 1; k + 1 < N; ++k) c += x > b.mean[k] ? 1u : 0u;
   return static_cast<std::uint8_t>(c);
 }
 
@@ -158,14 +158,21 @@ inline void weighted_average(const FuzzySystem<T, NE, NDE>& s, const std::array<
   std::array<T, NDE> gd{};
   for (std::size_t i = r0; i < r1; ++i) ge[i] = std::exp(ae[i] - max_e);
   for (std::size_t j = c0; j < c1; ++j) gd[j] = std::exp(ad[j] - max_d);
+  // w_ij = weight_ij ge_i gd_j (product t-norm, eq. 4, 6), summed row by row: S = sum_i ge_i R_i
+  // with R_i = sum_j weight_ij gd_j. Short chains of dependent additions instead of one of NE x NDE;
+  // phi holds weight_ij gd_j until the normalisation multiplies in ge_i / S.
   T sum = T(0), num = T(0);
-  for (std::size_t i = r0; i < r1; ++i)
+  for (std::size_t i = r0; i < r1; ++i) {
+    T row_sum = T(0), row_num = T(0);
     for (std::size_t j = c0; j < c1; ++j) {
-      const T w = s.weight[i][j] * ge[i] * gd[j]; // product t-norm (eq. 4, 6)
+      const T w = s.weight[i][j] * gd[j];
       inf.phi[i][j] = w;
-      sum += w;
-      num += w * s.out[i][j];
+      row_sum += w;
+      row_num += w * s.out[i][j];
     }
+    sum += ge[i] * row_sum;
+    num += ge[i] * row_num;
+  }
   if (!(sum >= tiny_sum<T>())) {
     // Slow path, rare: the strongest cell has no rule and the rest underflowed. Shift by the
     // strongest cell that has one.
@@ -188,10 +195,13 @@ inline void weighted_average(const FuzzySystem<T, NE, NDE>& s, const std::array<
         sum += w;
         num += w * s.out[i][j];
       }
+    for (std::size_t i = r0; i < r1; ++i) ge[i] = T(1); // phi already holds the whole w_ij
   }
   const T inv = T(1) / sum;
-  for (std::size_t i = r0; i < r1; ++i)
-    for (std::size_t j = c0; j < c1; ++j) inf.phi[i][j] *= inv;
+  for (std::size_t i = r0; i < r1; ++i) {
+    const T row_scale = ge[i] * inv;
+    for (std::size_t j = c0; j < c1; ++j) inf.phi[i][j] *= row_scale;
+  }
   inf.u = num * inv;
   if (!std::isfinite(inf.u)) {
     inf.status = Status::non_finite_output;
@@ -300,11 +310,11 @@ inline Gradient<T, NE, NDE> gradient(const FuzzySystem<T, NE, NDE>& s, const Inf
     }
   auto fill = [](const auto& bank, T x, const auto& r, auto& out) {
     for (std::size_t k = 0; k < bank.mean.size(); ++k) {
-      const T d = x - bank.mean[k];
-      const T v = bank.width[k];
-      const T dm = r[k] * T(2) * d / (v * v); // eq. 10
+      const T inv_v = T(1) / bank.width[k]; // one division per set, not two
+      const T q = (x - bank.mean[k]) * inv_v;
+      const T dm = T(2) * r[k] * q * inv_v; // eq. 10
       out.mean[k] = dm;
-      out.width[k] = dm * d / v; // eq. 11
+      out.width[k] = dm * q; // eq. 11
     }
   };
   fill(s.e, inf.e_in, r_e, g.e);

@@ -27,6 +27,7 @@ namespace detail {
 /// Neighbouring means a < b at least `gap` apart, up to the rounding of a + gap (8 ulps of the
 /// larger magnitude): the projection computes b as a + gap and cannot promise the last ulp.
 template <typename T> inline bool gap_ok(T a, T b, T gap) {
+  if (b - a >= gap) return true; // the usual case, and the tolerance below is never negative
   const T mag = (a < T(0) ? -a : a) > (b < T(0) ? -b : b) ? (a < T(0) ? -a : a) : (b < T(0) ? -b : b);
   return b - a >= gap - T(8) * std::numeric_limits<T>::epsilon() * (mag > gap ? mag : gap);
 }
@@ -35,12 +36,12 @@ template <typename T> inline bool gap_ok(T a, T b, T gap) {
 /// Whether a bank already satisfies the bounds (and is finite).
 template <typename T, std::size_t N>
 inline bool satisfies(const GaussianBank<T, N>& g, const SetBounds<T>& b) {
-  if (!(g.mean[0] >= b.mean_lo) || !(g.mean[N - 1] <= b.mean_hi)) return false;
-  for (std::size_t k = 0; k < N; ++k) {
-    if (!(g.width[k] >= b.width_min && g.width[k] <= b.width_max)) return false;
-    if (k > 0 && !detail::gap_ok(g.mean[k - 1], g.mean[k], b.min_gap)) return false;
-  }
-  return true;
+  // Every test without an early exit, so without branches: the answer is almost always yes, and
+  // this runs at the start of every AMLFC step.
+  bool ok = (g.mean[0] >= b.mean_lo) & (g.mean[N - 1] <= b.mean_hi);
+  for (std::size_t k = 0; k < N; ++k) ok &= (g.width[k] >= b.width_min) & (g.width[k] <= b.width_max);
+  for (std::size_t k = 1; k < N; ++k) ok &= detail::gap_ok(g.mean[k - 1], g.mean[k], b.min_gap);
+  return ok;
 }
 
 /// Replaces each non-finite mean or width by its nominal value.
