@@ -8,8 +8,11 @@
 namespace amlfc::bench {
 namespace {
 
-template <typename T, bool PaperLiteral> void BM_amlfc_step(benchmark::State& state) {
-  auto params = amlfc_bench_params<T>(PaperLiteral);
+enum class Mode { full_grid, paper_literal, active_cell };
+
+template <typename T, Mode M> void BM_amlfc_step(benchmark::State& state) {
+  auto params = amlfc_bench_params<T>(M == Mode::paper_literal);
+  if (M == Mode::active_cell) params.path = core::Path::active_cell; // adapt Algorithm 3's U
   auto st = core::initial_state(params);
   // Parameters and state live in memory, as on the target (see inference_bench.cpp).
   auto* params_ptr = &params;
@@ -47,10 +50,12 @@ template <typename T> void BM_amlfc_step_telemetry(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
-BENCHMARK(BM_amlfc_step<double, false>)->Name("BM_amlfc_step<double>");
-BENCHMARK(BM_amlfc_step<float, false>)->Name("BM_amlfc_step<float>");
-BENCHMARK(BM_amlfc_step<double, true>)->Name("BM_amlfc_step_paper_literal<double>");
-BENCHMARK(BM_amlfc_step<float, true>)->Name("BM_amlfc_step_paper_literal<float>");
+BENCHMARK(BM_amlfc_step<double, Mode::full_grid>)->Name("BM_amlfc_step<double>");
+BENCHMARK(BM_amlfc_step<float, Mode::full_grid>)->Name("BM_amlfc_step<float>");
+BENCHMARK(BM_amlfc_step<double, Mode::paper_literal>)->Name("BM_amlfc_step_paper_literal<double>");
+BENCHMARK(BM_amlfc_step<float, Mode::paper_literal>)->Name("BM_amlfc_step_paper_literal<float>");
+BENCHMARK(BM_amlfc_step<double, Mode::active_cell>)->Name("BM_amlfc_step_active_cell<double>");
+BENCHMARK(BM_amlfc_step<float, Mode::active_cell>)->Name("BM_amlfc_step_active_cell<float>");
 BENCHMARK(BM_amlfc_step_telemetry<double>)->Name("BM_amlfc_step_telemetry<double>");
 
 } // namespace
