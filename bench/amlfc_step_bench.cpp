@@ -8,12 +8,15 @@
 namespace amlfc::bench {
 namespace {
 
-enum class Mode { full_grid, paper_literal, active_cell };
+enum class Mode { full_grid, paper_literal, active_cell, telemetry };
 
+/// `telemetry` is the full-grid step with the telemetry filled in, as the simulator and the
+/// reports run it; the other modes pass no telemetry.
 template <typename T, Mode M> void BM_amlfc_step(benchmark::State& state) {
   auto params = amlfc_bench_params<T>(M == Mode::paper_literal);
   if (M == Mode::active_cell) params.path = core::Path::active_cell; // adapt Algorithm 3's U
   auto st = core::initial_state(params);
+  core::AmlfcTelemetry<T, 5, 5> tel{};
   // Parameters and state live in memory, as on the target (see inference_bench.cpp).
   auto* params_ptr = &params;
   auto* st_ptr = &st;
@@ -22,30 +25,16 @@ template <typename T, Mode M> void BM_amlfc_step(benchmark::State& state) {
   const auto& in = inputs<T>();
   std::size_t k = 0;
   for (auto _ : state) {
-    auto out = core::step(*params_ptr, *st_ptr, in.e_deg[k], in.de_dps[k]); // no telemetry
-    benchmark::DoNotOptimize(out);
+    if constexpr (M == Mode::telemetry) {
+      auto out = core::step(*params_ptr, *st_ptr, in.e_deg[k], in.de_dps[k], &tel);
+      benchmark::DoNotOptimize(out);
+      benchmark::DoNotOptimize(tel);
+    } else {
+      auto out = core::step(*params_ptr, *st_ptr, in.e_deg[k], in.de_dps[k]); // no telemetry
+      benchmark::DoNotOptimize(out);
+    }
     k = next_index(k);
     if (k % kResetSteps == 0) *st_ptr = core::initial_state(*params_ptr); // 1 step in 256
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-}
-/// The same with the telemetry filled in, as the simulator and the reports run it.
-template <typename T> void BM_amlfc_step_telemetry(benchmark::State& state) {
-  auto params = amlfc_bench_params<T>(false);
-  auto st = core::initial_state(params);
-  core::AmlfcTelemetry<T, 5, 5> tel{};
-  auto* params_ptr = &params;
-  auto* st_ptr = &st;
-  benchmark::DoNotOptimize(params_ptr);
-  benchmark::DoNotOptimize(st_ptr);
-  const auto& in = inputs<T>();
-  std::size_t k = 0;
-  for (auto _ : state) {
-    auto out = core::step(*params_ptr, *st_ptr, in.e_deg[k], in.de_dps[k], &tel);
-    benchmark::DoNotOptimize(out);
-    benchmark::DoNotOptimize(tel);
-    k = next_index(k);
-    if (k % kResetSteps == 0) *st_ptr = core::initial_state(*params_ptr);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
@@ -56,7 +45,7 @@ BENCHMARK(BM_amlfc_step<double, Mode::paper_literal>)->Name("BM_amlfc_step_paper
 BENCHMARK(BM_amlfc_step<float, Mode::paper_literal>)->Name("BM_amlfc_step_paper_literal<float>");
 BENCHMARK(BM_amlfc_step<double, Mode::active_cell>)->Name("BM_amlfc_step_active_cell<double>");
 BENCHMARK(BM_amlfc_step<float, Mode::active_cell>)->Name("BM_amlfc_step_active_cell<float>");
-BENCHMARK(BM_amlfc_step_telemetry<double>)->Name("BM_amlfc_step_telemetry<double>");
+BENCHMARK(BM_amlfc_step<double, Mode::telemetry>)->Name("BM_amlfc_step_telemetry<double>");
 
 } // namespace
 } // namespace amlfc::bench

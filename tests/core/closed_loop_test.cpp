@@ -12,21 +12,9 @@ namespace {
 
 using test::run_pendulum;
 
-test::PendulumRun run_fixed(double theta0, std::uint64_t seed) {
-  const auto p = default_fuzzy_params<double>();
-  FuzzyState st;
-  return run_pendulum<double>(
-      [&](double e, double de, bool& valid) {
-        const auto o = step(p, st, e, de);
-        valid = o.valid();
-        return o.u;
-      },
-      theta0, seed);
-}
-
-template <typename T> test::PendulumRun run_amlfc(double theta0, std::uint64_t seed) {
-  const auto p = default_amlfc_params<T>();
-  auto st = initial_state(p);
+/// One seeded run of any controller with the common step(params, state, e, de) interface.
+template <typename T, typename Params, typename State>
+test::PendulumRun run_controller(const Params& p, State& st, double theta0, std::uint64_t seed) {
   return run_pendulum<T>(
       [&](T e, T de, bool& valid) {
         const auto o = step(p, st, e, de);
@@ -34,6 +22,17 @@ template <typename T> test::PendulumRun run_amlfc(double theta0, std::uint64_t s
         return o.u;
       },
       theta0, seed);
+}
+
+test::PendulumRun run_fixed(double theta0, std::uint64_t seed) {
+  FuzzyState st;
+  return run_controller<double>(default_fuzzy_params<double>(), st, theta0, seed);
+}
+
+template <typename T> test::PendulumRun run_amlfc(double theta0, std::uint64_t seed) {
+  const auto p = default_amlfc_params<T>();
+  auto st = initial_state(p);
+  return run_controller<T>(p, st, theta0, seed);
 }
 
 TEST(ClosedLoop, AmlfcHasLowerRmseThanTheFixedControllerOnTheSameSeededRuns) {
