@@ -23,10 +23,23 @@ target_include_directories(amlfc_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_compile_features(amlfc_core INTERFACE cxx_std_20)
 
 # --- host library: file formats and everything that may allocate or throw ------------------
+# Debian packages: toml++ (scenario files), Eigen (linearisation, LQR), nlohmann-json (--json).
+find_package(tomlplusplus REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
 file(GLOB_RECURSE AMLFC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(amlfc_host STATIC ${AMLFC_HOST_SOURCES})
+add_library(amlfc_host STATIC ${AMLFC_HOST_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 target_include_directories(amlfc_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(amlfc_host PUBLIC amlfc_core)
+target_link_libraries(amlfc_host PUBLIC amlfc_core tomlplusplus::tomlplusplus Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# The scenarios of scenarios/*.toml, compiled in so that `--scenario NAME` needs no file.
+file(GLOB AMLFC_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.toml)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+          -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${AMLFC_SCENARIO_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  COMMENT "Embedding scenarios/*.toml")
 target_compile_options(amlfc_host PRIVATE ${AMLFC_WARNINGS})
 
 # --- the command line ------------------------------------------------------------------------

@@ -9,8 +9,8 @@ AMLFC      := $(BUILD)/amlfc
 # What the build, the tests (fuzzylite as oracle, the Cortex-M4F compile check) and the
 # benchmarks need, by Debian package name.
 DEB_PACKAGES := cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
-                libfuzzylite-dev gcc-arm-none-eabi libnewlib-arm-none-eabi \
-                libstdc++-arm-none-eabi-newlib
+                libfuzzylite-dev libtomlplusplus-dev libeigen3-dev nlohmann-json3-dev \
+                gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

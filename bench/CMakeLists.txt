@@ -1,5 +1,5 @@
 # amlfc_bench: ns per evaluation of the default 25-rule FIS by fuzzylite and by core, and ns per
-# complete AMLFC step. Run by `make bench`; the numbers live in docs/PERFORMANCE.md.
+# complete AMLFC step, and closed-loop simulation throughput. Run by `make bench`; the numbers live in docs/PERFORMANCE.md.
 find_package(benchmark REQUIRED)
 if(NOT FUZZYLITE_INCLUDE_DIR OR NOT FUZZYLITE_LIBRARY)
   message(FATAL_ERROR "fuzzylite not found: install Debian's libfuzzylite-dev (make deps does)")
@@ -10,7 +10,8 @@ add_executable(amlfc_bench
   fuzzylite_engine.cpp
   fuzzylite_bench.cpp
   inference_bench.cpp
-  amlfc_step_bench.cpp)
+  amlfc_step_bench.cpp
+  sim_bench.cpp)
 target_include_directories(amlfc_bench SYSTEM PRIVATE ${FUZZYLITE_INCLUDE_DIR})
-target_link_libraries(amlfc_bench PRIVATE amlfc_core benchmark::benchmark ${FUZZYLITE_LIBRARY})
+target_link_libraries(amlfc_bench PRIVATE amlfc_host benchmark::benchmark ${FUZZYLITE_LIBRARY})
 target_compile_options(amlfc_bench PRIVATE ${AMLFC_WARNINGS})

@@ -11,55 +11,22 @@
 
 #include <fl/Headers.h>
 
+#include "app/cli_support.hpp"
+
 #include "amlfc/core/fuzzy_system.hpp"
 
+using amlfc::test::Cli;
+using amlfc::test::slurp;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class Cli : public ::testing::Test {
-protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("amlfc_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string("'") + AMLFC_BINARY + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-  }
-  fs::path file(const std::string& name, const std::string& text = "") const {
-    const fs::path p = dir_ / name;
-    if (!text.empty()) std::ofstream(p) << text;
-    return p;
-  }
-  fs::path dir_;
-};
 
 TEST_F(Cli, HelpDescribesEveryCommandWithUnits) {
   const auto root = run("--help");
   EXPECT_EQ(root.code, 0);
   EXPECT_NE(root.out.find("fis"), std::string::npos);
   EXPECT_NE(root.out.find("[deg]"), std::string::npos);
-  for (const char* sub : {"fis export", "fis eval", "fis convert", "demo"}) {
+  for (const char* sub : {"fis export", "fis eval", "fis convert", "demo", "run"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_FALSE(r.out.empty()) << sub;

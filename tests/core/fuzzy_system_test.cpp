@@ -229,3 +229,44 @@ TEST(FuzzySystem, FloatAgreesWithDoubleWithinStatedBound) {
 
 } // namespace
 } // namespace amlfc::core
+
+namespace amlfc::core {
+namespace {
+
+TEST(FuzzySystem, ZeroWidthSetsStopFiringAndTheRestStaysValid) {
+  // The parameter-uncertainty fault on the fixed controller: NB of E and of DE at mean 0, width 0.
+  auto s = default_system<double>();
+  s.e.mean[0] = s.e.width[0] = 0;
+  s.de.mean[0] = s.de.width[0] = 0;
+  EXPECT_EQ(validate(s), Status::bad_parameters);
+  EXPECT_TRUE(disable_degenerate_sets(s));
+  EXPECT_EQ(validate(s), Status::ok);
+  for (std::size_t j = 0; j < 5; ++j) EXPECT_EQ(s.weight[0][j], 0.0);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(s.weight[i][0], 0.0);
+  EXPECT_LT(s.e.mean[0], s.e.mean[1]);
+  EXPECT_NEAR(s.e.mean[0], -2.5, 1e-4); // the clamp now stops at NS
+  // Equal to the 4 x 4 system without NB, evaluated at the clamped inputs.
+  FuzzySystem<double, 4, 4> small{};
+  const auto d = default_system<double>();
+  for (std::size_t k = 0; k < 4; ++k) {
+    small.e.mean[k] = d.e.mean[k + 1];
+    small.e.width[k] = d.e.width[k + 1];
+    small.de.mean[k] = d.de.mean[k + 1];
+    small.de.width[k] = d.de.width[k + 1];
+    for (std::size_t j = 0; j < 4; ++j) {
+      small.out[k][j] = d.out[k + 1][j + 1];
+      small.weight[k][j] = 1;
+    }
+  }
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> e(-8, 8), de(-30, 30);
+  for (int k = 0; k < 1000; ++k) {
+    const double x = e(rng), y = de(rng);
+    EXPECT_NEAR(evaluate(s, x, y).u, evaluate(small, x, y).u, 1e-5) << x << " " << y;
+  }
+  auto healthy = default_system<double>();
+  EXPECT_FALSE(disable_degenerate_sets(healthy));
+}
+
+} // namespace
+} // namespace amlfc::core

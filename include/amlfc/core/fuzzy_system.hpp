@@ -230,6 +230,55 @@ inline Status validate(const FuzzySystem<T, NE, NDE>& s) {
   return Status::ok;
 }
 
+/// Makes a system broken from outside usable again without adapting it (the fixed controller
+/// under the parameter-uncertainty fault): a set with a width <= 0 or a non-finite mean or width
+/// is the limit of a Gaussian that never fires, so its rules get weight 0 and its mean is moved
+/// next to its neighbour (the clamp range shrinks to the sets that still fire, and the means stay
+/// increasing). Returns whether anything changed; the result passes validate() unless every set of
+/// an input is broken.
+template <typename T, std::size_t NE, std::size_t NDE>
+inline bool disable_degenerate_sets(FuzzySystem<T, NE, NDE>& s) {
+  bool changed = false;
+  auto fix = [&](auto& bank, auto&& zero_rules) {
+    constexpr std::size_t n = sizeof(bank.mean) / sizeof(bank.mean[0]);
+    std::array<bool, n> dead{};
+    for (std::size_t k = 0; k < n; ++k)
+      dead[k] = !std::isfinite(bank.mean[k]) || !std::isfinite(bank.width[k]) || !(bank.width[k] > T(0));
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!dead[k]) continue;
+      changed = true;
+      zero_rules(k);
+      bank.width[k] = T(1);
+    }
+    // Re-place dead means between live neighbours, after every live one is known.
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!dead[k]) continue;
+      std::size_t lo = k, hi = k;
+      while (lo > 0 && dead[lo]) --lo;
+      while (hi + 1 < n && dead[hi]) ++hi;
+      const bool has_lo = !dead[lo] && lo < k, has_hi = !dead[hi] && hi > k;
+      const T a = has_lo ? bank.mean[lo] : (has_hi ? bank.mean[hi] - T(1) : T(0));
+      const T b = has_hi ? bank.mean[hi] : a + T(1);
+      // Evenly inside (a, b) by position, or just outside a live end so the clamp keeps its range.
+      const T frac = T(k - lo) / T(hi - lo + (has_hi ? 0 : 1));
+      const T eps = T(1e-6) * (T(1) + (b < T(0) ? -b : b));
+      if (!has_lo)
+        bank.mean[k] = b - eps * T(hi - k);
+      else if (!has_hi)
+        bank.mean[k] = a + eps * T(k - lo);
+      else
+        bank.mean[k] = a + (b - a) * frac;
+    }
+  };
+  fix(s.e, [&](std::size_t i) {
+    for (std::size_t j = 0; j < NDE; ++j) s.weight[i][j] = T(0);
+  });
+  fix(s.de, [&](std::size_t j) {
+    for (std::size_t i = 0; i < NE; ++i) s.weight[i][j] = T(0);
+  });
+  return changed;
+}
+
 /// Evaluates U (eq. 4) at inputs taken as they are (no clamp): the host uses it for imported FIS
 /// files, which clamp to their own Range. Precondition: validate(s) == ok.
 template <typename T, std::size_t NE, std::size_t NDE>

@@ -1,0 +1,31 @@
+/// Closed-loop simulation throughput: one 20 s scenario (plant RK4 at 1 kHz, sensors every plant
+/// step, controller at 200 Hz), as `amlfc run` runs it without recording the CSV.
+
+#include <benchmark/benchmark.h>
+
+#include "sim/runner.hpp"
+#include "sim/scenario.hpp"
+
+namespace amlfc::bench {
+namespace {
+
+void BM_closed_loop_20s(benchmark::State& state, const char* scenario, sim::ControllerKind kind) {
+  const auto s = sim::load_scenario(scenario);
+  for (auto _ : state) {
+    auto r = sim::run(s, kind, false);
+    benchmark::DoNotOptimize(r);
+  }
+  const double plant_steps = s.run.duration_s / s.run.plant_dt_s;
+  state.counters["plant_steps_per_s"] =
+      benchmark::Counter(plant_steps * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK_CAPTURE(BM_closed_loop_20s, balance_amlfc, "balance", sim::ControllerKind::amlfc)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_closed_loop_20s, balance_fuzzy, "balance", sim::ControllerKind::fuzzy)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_closed_loop_20s, move_forward_amlfc, "move_forward", sim::ControllerKind::amlfc)
+    ->Unit(benchmark::kMillisecond);
+
+} // namespace
+} // namespace amlfc::bench

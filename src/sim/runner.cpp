@@ -1,0 +1,279 @@
+// The closed loop of one scenario: plant, rider, sensors, outer loop, controller, drive.
+#include "sim/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+#include <nlohmann/json.hpp>
+
+#include "amlfc/core/pwm.hpp"
+#include "io/io.hpp"
+
+namespace amlfc::sim {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+/// The controller under test behind one step(e, de) call, with the parameter fault.
+class Controller {
+public:
+  Controller(ControllerKind kind, const Scenario& s)
+      : kind_(kind), amlfc_p_(s.amlfc),
+        amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path} {}
+
+  core::ControlOutput<double> step(double e_deg, double de_dps, Sample& row) {
+    const core::FuzzySystem<double, 5, 5>* sys = &fuzzy_p_.sys;
+    core::ControlOutput<double> out;
+    if (kind_ == ControllerKind::amlfc) {
+      out = core::step(amlfc_p_, amlfc_s_, e_deg, de_dps, &tel_);
+      sys = &amlfc_s_.sys;
+      row.beta_m = amlfc_s_.beta_m;
+      row.beta_v = amlfc_s_.beta_v;
+      row.p_e = tel_.p_e;
+    } else {
+      out = core::step(fuzzy_p_, fuzzy_s_, e_deg, de_dps);
+      row.beta_m = row.beta_v = row.p_e = 0;
+    }
+    for (std::size_t k = 0; k < 5; ++k) {
+      row.e_mean[k] = sys->e.mean[k];
+      row.e_width[k] = sys->e.width[k];
+      row.de_mean[k] = sys->de.mean[k];
+      row.de_width[k] = sys->de.width[k];
+    }
+    return out;
+  }
+
+  /// The parameter-uncertainty case (Fig. 16): the NB set of E and of DE get mean 0 and width 0.
+  /// AMLFC repairs it by its invariants at its next step; the fixed controller cannot adapt, so
+  /// the broken sets simply stop firing (core::disable_degenerate_sets).
+  void parameter_fault() {
+    auto& sys = kind_ == ControllerKind::amlfc ? amlfc_s_.sys : fuzzy_p_.sys;
+    sys.e.mean[0] = sys.e.width[0] = 0;
+    sys.de.mean[0] = sys.de.width[0] = 0;
+    if (kind_ == ControllerKind::fuzzy) core::disable_degenerate_sets(fuzzy_p_.sys);
+  }
+
+private:
+  ControllerKind kind_;
+  core::AmlfcParams<double> amlfc_p_;
+  core::AmlfcState<double> amlfc_s_;
+  core::AmlfcTelemetry<double, 5, 5> tel_;
+  core::FuzzyParams<double> fuzzy_p_;
+  core::FuzzyState fuzzy_s_;
+};
+
+bool active(const Event& e, double t) {
+  return t >= e.t_s && (e.duration_s <= 0 || t < e.t_s + e.duration_s);
+}
+
+/// Sensor faults act on the readings the controller gets (dropout: the ADC reads 0 counts).
+void apply_sensor_faults(const std::vector<Event>& events, double t, RawReading& raw, Reading& r,
+                         const Sensors& sensors, std::vector<double>& stuck_value) {
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const Event& e = events[k];
+    if (e.type != EventType::sensor_fault || !active(e, t)) continue;
+    const bool gyro = e.sensor == SensorId::gyro;
+    double& value = gyro ? r.rate_dps : r.theta_deg;
+    switch (e.fault) {
+    case SensorFault::stuck:
+      if (std::isnan(stuck_value[k])) stuck_value[k] = value;
+      value = stuck_value[k];
+      break;
+    case SensorFault::dropout:
+      (gyro ? raw.gyro_counts : raw.tilt_counts) = 0;
+      value = gyro ? sensors.to_units(raw).rate_dps : sensors.to_units(raw).theta_deg;
+      break;
+    case SensorFault::nan: value = std::numeric_limits<double>::quiet_NaN(); break;
+    case SensorFault::offset: value += e.offset; break;
+    }
+  }
+}
+
+} // namespace
+
+ControllerKind parse_controller(const std::string& name) {
+  if (name == "amlfc") return ControllerKind::amlfc;
+  if (name == "fuzzy") return ControllerKind::fuzzy;
+  throw io::InputError("--controller", 0, "'" + name + "' is not a controller: use amlfc or fuzzy");
+}
+
+const char* to_string(ControllerKind k) { return k == ControllerKind::amlfc ? "amlfc" : "fuzzy"; }
+
+RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
+  RunResult res{s.name, to_string(kind), {}, {}};
+  Metrics& m = res.metrics;
+  // Independent, reproducible streams: same seed, same run, whatever is recorded.
+  std::mt19937_64 rider_rng(s.seed * 2 + 1), sensor_rng(s.seed * 2 + 2);
+  WipParams wip = s.wip;
+  RiderSway sway(s.rider);
+  Sensors sensors(s.sensors);
+  Controller controller(kind, s);
+  const double dt = s.run.plant_dt_s, ts = s.run.control_period_s;
+  const long per_control = std::lround(ts / dt);
+  const long steps = std::lround(s.run.duration_s / dt);
+  const double deg = 1 / kDegPerRad;
+  PlantState x{s.initial.theta_deg * deg, s.initial.rate_dps * deg, s.initial.y_m, s.initial.v_mps};
+  PlantInput in;
+  PlantAux aux;
+  auto derivative = [&](const PlantState& st) {
+    return s.model == VehicleModel::wip ? wip_derivative(st, in, wip, &aux)
+                                        : cartpole_derivative(st, in, s.cartpole, wip, &aux);
+  };
+  sensors.reset(x.theta_rad, x.omega_rps); // the analogue filters were on before t = 0
+  std::vector<bool> fired(s.events.size(), false);
+  std::vector<double> stuck(s.events.size(), std::numeric_limits<double>::quiet_NaN());
+  double ref_prev = 0, duty_cmd = 0, sum_e2 = 0, sum_d2 = 0, last_outside = 0;
+  long control_samples = 0, rmse_n = 0, saturated_steps = 0;
+  const long rmse_cap = std::lround(s.run.rmse_samples);
+  if (record_samples) res.samples.reserve(static_cast<std::size_t>(steps / per_control + 1));
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    for (std::size_t i = 0; i < s.events.size(); ++i) { // one-shot events
+      const Event& e = s.events[i];
+      if (fired[i] || t < e.t_s) continue;
+      if (e.type == EventType::parameter_fault) controller.parameter_fault();
+      if (e.type == EventType::rider_mass) wip.rider_mass_kg = e.rider_mass_kg;
+      fired[i] = true;
+    }
+    if (k % per_control == 0) {
+      RawReading raw = sensors.convert(sensor_rng);
+      Reading reading = sensors.to_units(raw);
+      apply_sensor_faults(s.events, t, raw, reading, sensors, stuck);
+      // Outer position loop (SPEC section 2), the position from the wheel encoder.
+      const double y_target = s.outer.y_m * (s.outer.ramp_s > 0 ? std::min(1.0, t / s.outer.ramp_s) : 1.0);
+      const double ref_raw =
+          std::clamp(s.outer.k_y_deg_per_m * (y_target - x.y_m) - s.outer.k_v_deg_per_mps * x.v_mps,
+                     -s.outer.theta_ref_max_deg, s.outer.theta_ref_max_deg);
+      // Low-pass (exact first order), so that the outer loop stays slower than the inner one.
+      const double alpha = s.outer.ref_filter_s > 0 ? -std::expm1(-ts / s.outer.ref_filter_s) : 1.0;
+      const double ref = control_samples == 0 ? ref_raw * alpha : ref_prev + alpha * (ref_raw - ref_prev);
+      const double ref_rate = (ref - ref_prev) / ts;
+      ref_prev = ref;
+      const double e = ref - reading.theta_deg, de = ref_rate - reading.rate_dps; // SPEC section 2
+      Sample row{};
+      const auto out = controller.step(e, de, row);
+      if (!out.valid()) ++m.invalid_outputs;
+      duty_cmd = out.valid() ? -s.drive.k_out * out.u : 0.0;              // never a non-finite duty
+      in.duty = core::duty_from_pwm<double>(core::pwm_command(duty_cmd)); // Algorithm 2
+      const double theta_deg = x.theta_rad * kDegPerRad;
+      if (rmse_n < rmse_cap) {
+        sum_e2 += (ref - theta_deg) * (ref - theta_deg); // eq. 23 on the true angle error
+        ++rmse_n;
+      }
+      sum_d2 += in.duty * in.duty;
+      if (std::abs(theta_deg - ref) > s.run.settle_band_deg) last_outside = t + ts;
+      ++control_samples;
+      if (record_samples) {
+        row.t_s = t;
+        row.theta_deg = theta_deg;
+        row.rate_dps = x.omega_rps * kDegPerRad;
+        row.y_m = x.y_m;
+        row.v_mps = x.v_mps;
+        row.y_target_m = y_target;
+        row.ref_deg = ref;
+        row.e_deg = e;
+        row.de_dps = de;
+        row.u = out.u;
+        row.duty_cmd = duty_cmd;
+        row.duty = in.duty;
+        row.theta_meas_deg = reading.theta_deg;
+        row.rate_meas_dps = reading.rate_dps;
+        row.current_a = aux.current_a;
+        row.tilt_counts = raw.tilt_counts;
+        row.gyro_counts = raw.gyro_counts;
+        row.valid = out.valid();
+        res.samples.push_back(row);
+      }
+    }
+    if (k == steps) break;
+    double force = sway.step(dt, rider_rng);
+    for (const Event& e : s.events)
+      if (e.type == EventType::force_pulse && active(e, t)) force += e.force_n;
+    in.force_n = force;
+    if (record_samples && !res.samples.empty() && k % per_control == 0) res.samples.back().force_n = force;
+    x = rk4(derivative, x, dt);
+    derivative(x); // aux (current, limit, y'') at the new state, for the sensors and the metrics
+    if (aux.current_limited || std::abs(duty_cmd) >= 1) ++saturated_steps;
+    sensors.sample(x.theta_rad, x.omega_rps, aux.accel_mps2, sensor_rng);
+    m.peak_theta_deg = std::max(m.peak_theta_deg, std::abs(x.theta_rad) * kDegPerRad);
+    if (std::abs(x.theta_rad) * kDegPerRad > s.run.fall_angle_deg || !std::isfinite(x.theta_rad)) {
+      m.fell = true;
+      m.simulated_s = t + dt;
+      break;
+    }
+    m.simulated_s = t + dt;
+  }
+  m.rmse_deg = std::sqrt(sum_e2 / static_cast<double>(std::max(1L, rmse_n)));
+  m.rms_duty = std::sqrt(sum_d2 / static_cast<double>(std::max(1L, control_samples)));
+  m.saturated_s = static_cast<double>(saturated_steps) * dt;
+  m.settling_s = m.fell ? std::numeric_limits<double>::quiet_NaN() : last_outside;
+  m.final_y_error_m = s.outer.y_m - x.y_m;
+  return res;
+}
+
+std::string to_csv(const RunResult& r) {
+  std::string out = "t_s,theta_deg,rate_dps,y_m,v_mps,y_target_m,ref_deg,e_deg,de_dps,u,duty_cmd,duty,"
+                    "theta_meas_deg,rate_meas_dps,tilt_counts,gyro_counts,current_a,force_n,valid";
+  for (const char* g : {"e_mean", "e_width", "de_mean", "de_width"})
+    for (int k = 0; k < 5; ++k)
+      out += "," + std::string(g) + "_" + std::to_string(k) + (g[0] == 'e' ? "_deg" : "_dps");
+  out += ",beta_m,beta_v,p_e_deg\n";
+  char buf[64];
+  auto num = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.10g,", v);
+    out += buf;
+  };
+  for (const auto& s : r.samples) {
+    for (double v : {s.t_s, s.theta_deg, s.rate_dps, s.y_m, s.v_mps, s.y_target_m, s.ref_deg, s.e_deg,
+                     s.de_dps, s.u, s.duty_cmd, s.duty, s.theta_meas_deg, s.rate_meas_dps})
+      num(v);
+    out += std::to_string(s.tilt_counts) + "," + std::to_string(s.gyro_counts) + ",";
+    num(s.current_a);
+    num(s.force_n);
+    out += std::to_string(s.valid) + ",";
+    for (const double* g : {s.e_mean, s.e_width, s.de_mean, s.de_width})
+      for (int k = 0; k < 5; ++k) num(g[k]);
+    num(s.beta_m);
+    num(s.beta_v);
+    num(s.p_e);
+    out.back() = '\n';
+  }
+  return out;
+}
+
+std::string to_json(const RunResult& r) {
+  const auto& m = r.metrics;
+  auto finite_or_null = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  nlohmann::json j = {{"scenario", r.scenario},
+                      {"controller", r.controller},
+                      {"rmse_deg", finite_or_null(m.rmse_deg)},
+                      {"fell", m.fell},
+                      {"settling_s", finite_or_null(m.settling_s)},
+                      {"peak_theta_deg", finite_or_null(m.peak_theta_deg)},
+                      {"final_y_error_m", finite_or_null(m.final_y_error_m)},
+                      {"rms_duty", finite_or_null(m.rms_duty)},
+                      {"saturated_s", finite_or_null(m.saturated_s)},
+                      {"invalid_outputs", m.invalid_outputs},
+                      {"simulated_s", m.simulated_s}};
+  return j.dump();
+}
+
+std::string summary_line(const RunResult& r) {
+  const auto& m = r.metrics;
+  char buf[320];
+  std::snprintf(
+      buf, sizeof buf,
+      "%-22s %-6s RMSE %.4f deg  %s  settling %s s  peak %.2f deg  final y error %+.3f m  RMS duty %.3f  "
+      "saturated %.2f s",
+      r.scenario.c_str(), r.controller.c_str(), m.rmse_deg, m.fell ? "FELL" : "upright",
+      std::isfinite(m.settling_s) ? std::to_string(m.settling_s).substr(0, 5).c_str() : "-", m.peak_theta_deg,
+      m.final_y_error_m, m.rms_duty, m.saturated_s);
+  return buf;
+}
+
+} // namespace amlfc::sim

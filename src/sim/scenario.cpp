@@ -1,0 +1,404 @@
+// Scenario files: TOML (toml++) onto the parameter structs, through their Field tables.
+#include "sim/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string_view>
+
+#include <toml++/toml.h>
+
+#include "io/io.hpp"
+#include "sim/builtin_scenarios.hpp"
+
+namespace amlfc::sim {
+namespace {
+
+constexpr Field<RunParams> kRunFields[] = {
+    {"duration_s", &RunParams::duration_s, 0.01, 3600, "s", "simulated time"},
+    {"control_period_s", &RunParams::control_period_s, 1e-4, 0.1, "s", "controller period Ts"},
+    {"plant_dt_s", &RunParams::plant_dt_s, 1e-5, 0.01, "s", "RK4 step; divides the control period"},
+    {"fall_angle_deg", &RunParams::fall_angle_deg, 5, 90, "deg", "|theta| past this counts as a fall"},
+    {"settle_band_deg", &RunParams::settle_band_deg, 0.01, 20, "deg", "settling band on theta - theta_ref"},
+    {"rmse_samples", &RunParams::rmse_samples, 1, 1e7, "samples", "N of eq. 23"},
+};
+constexpr Field<InitialState> kInitialFields[] = {
+    {"theta_deg", &InitialState::theta_deg, -60, 60, "deg", "initial pitch"},
+    {"rate_dps", &InitialState::rate_dps, -500, 500, "deg/s", "initial pitch rate"},
+    {"y_m", &InitialState::y_m, -1e4, 1e4, "m", "initial position"},
+    {"v_mps", &InitialState::v_mps, -10, 10, "m/s", "initial speed"},
+};
+constexpr Field<OuterLoop> kTargetFields[] = {
+    {"y_m", &OuterLoop::y_m, -1e4, 1e4, "m", "final position target"},
+    {"ramp_s", &OuterLoop::ramp_s, 0, 3600, "s", "the target ramps from 0 over this time"},
+};
+constexpr Field<OuterLoop> kOuterFields[] = {
+    {"k_y_deg_per_m", &OuterLoop::k_y_deg_per_m, 0, 100, "deg/m", "lean per metre of position error"},
+    {"k_v_deg_per_mps", &OuterLoop::k_v_deg_per_mps, 0, 100, "deg/(m/s)", "lean per m/s of speed"},
+    {"theta_ref_max_deg", &OuterLoop::theta_ref_max_deg, 0, 30, "deg", "largest commanded lean"},
+    {"ref_filter_s", &OuterLoop::ref_filter_s, 0, 10, "s", "time constant of the low-pass on theta_ref"},
+};
+constexpr Field<DriveParams> kDriveFields[] = {
+    {"k_out", &DriveParams::k_out, 0.01, 100, "duty per unit U", "duty = -k_out * U"},
+};
+using Amlfc = core::AmlfcParams<double>;
+constexpr Field<Amlfc> kControllerFields[] = {
+    {"tau_p_s", &Amlfc::tau_p_s, 0, 10, "s", "p_e = e + tau_p de (eq. 9)"},
+    {"eta_m", &Amlfc::eta_m, 1e-6, 1.999999, "-", "Theorem 1 numerator, means"},
+    {"eta_v", &Amlfc::eta_v, 1e-6, 1.999999, "-", "Theorem 1 numerator, widths"},
+    {"beta_init", &Amlfc::beta_init, 1e-9, 1e6, "-", "initial learning rates"},
+    {"beta_max", &Amlfc::beta_max, 1e-9, 1e6, "-", "cap on the learning rates"},
+    {"adj_deg", &Amlfc::adj_deg, 0, 10, "deg", "dead zone of the rate update (Algorithm 5)"},
+};
+
+/// Reads TOML nodes into the structs; every error names the source, the line and the key.
+class Reader {
+public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
+    fail_at(static_cast<int>(n.source().begin.line), key, what);
+  }
+  [[noreturn]] void fail_at(int line, const std::string& key, const std::string& what) const {
+    throw io::InputError(source_, line, "'" + key + "': " + what);
+  }
+
+  double number(const toml::node& n, const std::string& key) const {
+    double v = 0;
+    if (const auto* i = n.as_integer())
+      v = static_cast<double>(i->get());
+    else if (const auto* f = n.as_floating_point())
+      v = f->get();
+    else
+      fail(n, key, std::string("expected a number, found a ") + type_name(n));
+    if (!std::isfinite(v)) fail(n, key, "the value is not finite");
+    return v;
+  }
+
+  std::string string(const toml::node& n, const std::string& key) const {
+    const auto* s = n.as_string();
+    if (!s) fail(n, key, std::string("expected a string, found a ") + type_name(n));
+    return s->get();
+  }
+
+  bool boolean(const toml::node& n, const std::string& key) const {
+    const auto* b = n.as_boolean();
+    if (!b) fail(n, key, std::string("expected true or false, found a ") + type_name(n));
+    return b->get();
+  }
+
+  /// Sets the field named `key` of `target` if the table has it; false if there is no such key.
+  template <typename S>
+  bool field(std::span<const Field<S>> fields, S& target, const std::string& section, const std::string& key,
+             const toml::node& n) const {
+    for (const auto& f : fields) {
+      if (key != f.key) continue;
+      const double v = number(n, section + "." + key);
+      if (v < f.lo || v > f.hi) {
+        char range[160];
+        std::snprintf(range, sizeof range, "%g is out of range [%g, %g] %s", v, f.lo, f.hi, f.unit);
+        fail(n, section + "." + key, range);
+      }
+      target.*f.member = v;
+      return true;
+    }
+    return false;
+  }
+
+  [[noreturn]] void unknown(const toml::node& n, const std::string& section, const std::string& key) const {
+    fail(n, section.empty() ? key : section + "." + key, "unknown key");
+  }
+
+private:
+  static const char* type_name(const toml::node& n) {
+    switch (n.type()) {
+    case toml::node_type::string: return "string";
+    case toml::node_type::integer: return "integer";
+    case toml::node_type::floating_point: return "float";
+    case toml::node_type::boolean: return "boolean";
+    case toml::node_type::table: return "table";
+    case toml::node_type::array: return "array";
+    default: return "date or time";
+    }
+  }
+  std::string source_;
+};
+
+/// The invariants of AMLFC's sets (core::SetBounds): controller.e_width_min_deg and so on.
+bool read_bounds(const Reader& r, Amlfc& a, const std::string& key, const toml::node& n) {
+  struct Bound {
+    const char* key;
+    core::SetBounds<double> Amlfc::*bank;
+    double core::SetBounds<double>::*member;
+    double lo, hi;
+  };
+  static constexpr Bound kBounds[] = {
+      {"e_min_gap_deg", &Amlfc::e_bounds, &core::SetBounds<double>::min_gap, 1e-6, 10},
+      {"e_width_min_deg", &Amlfc::e_bounds, &core::SetBounds<double>::width_min, 1e-6, 100},
+      {"e_width_max_deg", &Amlfc::e_bounds, &core::SetBounds<double>::width_max, 1e-6, 100},
+      {"de_min_gap_dps", &Amlfc::de_bounds, &core::SetBounds<double>::min_gap, 1e-6, 100},
+      {"de_width_min_dps", &Amlfc::de_bounds, &core::SetBounds<double>::width_min, 1e-6, 1000},
+      {"de_width_max_dps", &Amlfc::de_bounds, &core::SetBounds<double>::width_max, 1e-6, 1000},
+  };
+  for (const auto& b : kBounds) {
+    if (key != b.key) continue;
+    const double v = r.number(n, "controller." + key);
+    if (v < b.lo || v > b.hi) {
+      char msg[120];
+      std::snprintf(msg, sizeof msg, "%g is out of range [%g, %g]", v, b.lo, b.hi);
+      r.fail(n, "controller." + key, msg);
+    }
+    (a.*b.bank).*b.member = v;
+    return true;
+  }
+  return false;
+}
+
+void read_section(const Reader& r, Scenario& s, const std::string& section, const std::string& key,
+                  const toml::node& n) {
+  if (section == "scenario") {
+    if (key == "seed") {
+      const auto* i = n.as_integer();
+      if (!i || i->get() < 0) r.fail(n, "scenario.seed", "expected a non-negative integer");
+      s.seed = static_cast<std::uint64_t>(i->get());
+    } else if (key == "name") {
+      s.name = r.string(n, "scenario.name");
+    } else if (!r.field<RunParams>(kRunFields, s.run, section, key, n)) {
+      r.unknown(n, section, key);
+    }
+  } else if (section == "initial") {
+    if (!r.field<InitialState>(kInitialFields, s.initial, section, key, n)) r.unknown(n, section, key);
+  } else if (section == "target") {
+    if (!r.field<OuterLoop>(kTargetFields, s.outer, section, key, n)) r.unknown(n, section, key);
+  } else if (section == "outer") {
+    if (!r.field<OuterLoop>(kOuterFields, s.outer, section, key, n)) r.unknown(n, section, key);
+  } else if (section == "vehicle") {
+    if (key == "model") {
+      const std::string m = r.string(n, "vehicle.model");
+      if (m == "wip")
+        s.model = VehicleModel::wip;
+      else if (m == "cartpole")
+        s.model = VehicleModel::cartpole;
+      else
+        r.fail(n, "vehicle.model", "'" + m + "' is not a model: use \"wip\" or \"cartpole\"");
+    } else {
+      // A key of both models (gravity) sets both.
+      const bool w = r.field<WipParams>(wip_fields(), s.wip, section, key, n);
+      const bool c = r.field<CartPoleParams>(cartpole_fields(), s.cartpole, section, key, n);
+      if (!w && !c) r.unknown(n, section, key);
+    }
+  } else if (section == "drive") {
+    if (key == "supply_v" || key == "current_limit_a") {
+      r.field<WipParams>(wip_fields(), s.wip, section, key, n);
+    } else if (!r.field<DriveParams>(kDriveFields, s.drive, section, key, n)) {
+      r.unknown(n, section, key);
+    }
+  } else if (section == "rider") {
+    if (!r.field<RiderParams>(rider_fields(), s.rider, section, key, n)) r.unknown(n, section, key);
+  } else if (section == "sensors") {
+    if (!r.field<SensorParams>(sensor_fields(), s.sensors, section, key, n)) r.unknown(n, section, key);
+  } else if (section == "controller") {
+    if (key == "path") {
+      const std::string p = r.string(n, "controller.path");
+      if (p == "grid")
+        s.amlfc.path = core::Path::full_grid;
+      else if (p == "cell")
+        s.amlfc.path = core::Path::active_cell;
+      else
+        r.fail(n, "controller.path", "'" + p + "' is not a path: use \"grid\" or \"cell\"");
+    } else if (key == "paper_literal") {
+      s.amlfc.paper_literal = r.boolean(n, "controller.paper_literal");
+    } else if (read_bounds(r, s.amlfc, key, n)) {
+    } else if (!r.field<Amlfc>(kControllerFields, s.amlfc, section, key, n)) {
+      r.unknown(n, section, key);
+    }
+  } else {
+    r.unknown(n, "", section);
+  }
+}
+
+Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
+  Event ev;
+  ev.line = static_cast<int>(t.source().begin.line);
+  const std::string where = "events[" + std::to_string(index) + "]";
+  const toml::node* type = t.get("type");
+  if (!type) r.fail(t, where + ".type", "missing: force_pulse, parameter_fault, sensor_fault or rider_mass");
+  const std::string ty = r.string(*type, where + ".type");
+  if (ty == "force_pulse")
+    ev.type = EventType::force_pulse;
+  else if (ty == "parameter_fault")
+    ev.type = EventType::parameter_fault;
+  else if (ty == "sensor_fault")
+    ev.type = EventType::sensor_fault;
+  else if (ty == "rider_mass")
+    ev.type = EventType::rider_mass;
+  else
+    r.fail(*type, where + ".type", "'" + ty + "' is not an event type");
+  for (const auto& [k, n] : t) {
+    const std::string key(k.str());
+    const std::string name = where + "." + key;
+    auto in = [&](double lo, double hi, const char* unit) {
+      const double v = r.number(n, name);
+      if (v < lo || v > hi) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "%g is out of range [%g, %g] %s", v, lo, hi, unit);
+        r.fail(n, name, msg);
+      }
+      return v;
+    };
+    if (key == "type") continue;
+    if (key == "t_s")
+      ev.t_s = in(0, 1e6, "s");
+    else if (key == "duration_s")
+      ev.duration_s = in(0, 1e6, "s");
+    else if (key == "force_n" && ev.type == EventType::force_pulse)
+      ev.force_n = in(-1e5, 1e5, "N");
+    else if (key == "rider_mass_kg" && ev.type == EventType::rider_mass)
+      ev.rider_mass_kg = in(0, 250, "kg");
+    else if (key == "offset" && ev.type == EventType::sensor_fault)
+      ev.offset = in(-1e4, 1e4, "deg or deg/s");
+    else if (key == "sensor" && ev.type == EventType::sensor_fault) {
+      const std::string v = r.string(n, name);
+      if (v == "gyro")
+        ev.sensor = SensorId::gyro;
+      else if (v == "inclinometer")
+        ev.sensor = SensorId::inclinometer;
+      else
+        r.fail(n, name, "'" + v + "' is not a sensor: use \"gyro\" or \"inclinometer\"");
+    } else if (key == "fault" && ev.type == EventType::sensor_fault) {
+      const std::string v = r.string(n, name);
+      if (v == "stuck")
+        ev.fault = SensorFault::stuck;
+      else if (v == "dropout")
+        ev.fault = SensorFault::dropout;
+      else if (v == "nan")
+        ev.fault = SensorFault::nan;
+      else if (v == "offset")
+        ev.fault = SensorFault::offset;
+      else
+        r.fail(n, name, "'" + v + "' is not a fault: use stuck, dropout, nan or offset");
+    } else {
+      r.unknown(n, where, key);
+    }
+  }
+  return ev;
+}
+
+void read_document(const Reader& r, Scenario& s, const toml::table& doc) {
+  for (const auto& [k, n] : doc) {
+    const std::string section(k.str());
+    if (section == "events") {
+      const auto* arr = n.as_array();
+      if (!arr) r.fail(n, "events", "expected an array of tables ([[events]])");
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const auto* t = (*arr)[i].as_table();
+        if (!t) r.fail((*arr)[i], "events[" + std::to_string(i) + "]", "expected a table");
+        s.events.push_back(read_event(r, *t, i));
+      }
+      continue;
+    }
+    static const char* const kSections[] = {"scenario", "initial", "target",  "outer",     "vehicle",
+                                            "drive",    "rider",   "sensors", "controller"};
+    if (std::find_if(std::begin(kSections), std::end(kSections),
+                     [&](const char* k) { return section == k; }) == std::end(kSections))
+      r.fail_at(
+          static_cast<int>(k.source().begin.line), section,
+          "unknown section: use scenario, initial, target, outer, vehicle, drive, rider, sensors, controller "
+          "or [[events]]");
+    const auto* table = n.as_table();
+    if (!table) r.fail(n, section, "expected a table ([" + section + "])");
+    for (const auto& [key, value] : *table) read_section(r, s, section, std::string(key.str()), value);
+  }
+}
+
+toml::table parse_toml(const std::string& text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw io::InputError(source, static_cast<int>(e.source().begin.line),
+                         std::string("not valid TOML: ") + std::string(e.description()));
+  }
+}
+
+} // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  Scenario s;
+  s.source = source;
+  s.name = std::filesystem::path(source).stem().string();
+  const Reader r(source);
+  read_document(r, s, parse_toml(text, source));
+  validate(s);
+  return s;
+}
+
+std::vector<std::string> list_scenarios() {
+  // The paper's order (SPEC section 7) first, then any other shipped file by name.
+  static const std::string kPaperOrder[] = {"balance", "nonzero_initial", "move_forward",
+                                            "parameter_uncertainty", "robustness"};
+  std::vector<std::string> names;
+  for (const auto& b : builtin_scenarios()) names.emplace_back(b.name);
+  auto rank = [](const std::string& n) {
+    const auto it = std::find(std::begin(kPaperOrder), std::end(kPaperOrder), n);
+    return it - std::begin(kPaperOrder);
+  };
+  std::sort(names.begin(), names.end(),
+            [&](const auto& a, const auto& b) { return rank(a) != rank(b) ? rank(a) < rank(b) : a < b; });
+  return names;
+}
+
+Scenario load_scenario(const std::string& name_or_path) {
+  for (const auto& b : builtin_scenarios())
+    if (name_or_path == b.name) {
+      auto s = parse_scenario(b.toml, std::string("scenarios/") + b.name + ".toml");
+      s.name = b.name;
+      return s;
+    }
+  if (!std::filesystem::exists(name_or_path)) {
+    std::string names;
+    for (const auto& n : list_scenarios()) names += (names.empty() ? "" : ", ") + n;
+    throw io::InputError(name_or_path, 0,
+                         "no such scenario file, and not a built-in scenario (" + names + ")");
+  }
+  return parse_scenario(io::read_text(name_or_path), name_or_path);
+}
+
+void apply_override(Scenario& s, const std::string& assignment) {
+  const std::string where = "--set " + assignment;
+  const auto eq = assignment.find('=');
+  const auto dot = assignment.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+    throw io::InputError(where, 0, "expected section.key=value, e.g. vehicle.rider_mass_kg=80");
+  const std::string section = assignment.substr(0, dot);
+  const std::string key = assignment.substr(dot + 1, eq - dot - 1);
+  const std::string value = assignment.substr(eq + 1);
+  // Parse the value as TOML, so that strings need quotes exactly as in a file.
+  const toml::table t = parse_toml("v = " + value, where);
+  const Reader r(where);
+  if (section == "events") throw io::InputError(where, 0, "events cannot be set from the command line");
+  read_section(r, s, section, key, *t.get("v"));
+  validate(s);
+}
+
+void validate(const Scenario& s) {
+  const auto& run = s.run;
+  const double ratio = run.control_period_s / run.plant_dt_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1)
+    throw io::InputError(s.source, 0,
+                         "scenario.control_period_s must be a whole multiple of scenario.plant_dt_s");
+  if (std::abs(s.sensors.sample_hz * run.plant_dt_s - 1) > 1e-9)
+    throw io::InputError(
+        s.source, 0,
+        "sensors.sample_hz must equal 1 / scenario.plant_dt_s (the sensors sample every plant step)");
+  const char* why = nullptr;
+  if (!valid(s.sensors, &why)) throw io::InputError(s.source, 0, std::string("sensors: ") + why);
+  if (!core::valid_params(s.amlfc))
+    throw io::InputError(s.source, 0, "controller: the AMLFC parameters are inconsistent");
+  for (const auto& e : s.events)
+    if (e.type == EventType::force_pulse && e.duration_s <= 0)
+      throw io::InputError(s.source, e.line, "a force_pulse needs duration_s > 0");
+}
+
+} // namespace amlfc::sim

@@ -1,0 +1,92 @@
+#pragma once
+/// A scenario: everything one closed-loop run needs, with defaults for every key (SPEC sections 2,
+/// 6, 7). Loaded from TOML: every key optional; an unknown key, a wrong type or a value out of its
+/// range is an io::InputError naming the file, the line and the key.
+
+#include <string>
+#include <vector>
+
+#include "amlfc/core/amlfc.hpp"
+#include "sim/plant.hpp"
+#include "sim/sensors.hpp"
+
+namespace amlfc::sim {
+
+struct RunParams {                 // [scenario]
+  double duration_s = 20;          // simulated time
+  double control_period_s = 0.005; // Ts: 200 Hz, so N = 4000 samples is 20 s (eq. 23)
+  double plant_dt_s = 0.001;       // RK4 step; must divide the control period
+  double fall_angle_deg = 45;      // |theta| past this: the vehicle fell, the run stops
+  double settle_band_deg = 1;      // settling: |theta - theta_ref| stays inside from then on
+  double rmse_samples = 4000;      // N of eq. 23
+};
+
+struct InitialState { // [initial]
+  double theta_deg = 0;
+  double rate_dps = 0;
+  double y_m = 0;
+  double v_mps = 0;
+};
+
+struct OuterLoop {   // [target] and [outer]: SPEC section 2
+  double y_m = 0;    // final y_target
+  double ramp_s = 8; // y_target ramps from 0 to y_m over this time
+  double k_y_deg_per_m = 3;
+  double k_v_deg_per_mps = 4;
+  double theta_ref_max_deg = 4;
+  double ref_filter_s = 0.3; // first-order low-pass on theta_ref: keeps the outer loop slower than
+                             // the inner one, and its derivative (theta_ref rate in de) smooth
+};
+
+struct DriveParams { // [drive] (supply_v and current_limit_a live in WipParams)
+  double k_out = 1;  // duty = -k_out * U (SPEC section 2)
+};
+
+enum class EventType { force_pulse, parameter_fault, sensor_fault, rider_mass };
+enum class SensorId { inclinometer, gyro };
+enum class SensorFault { stuck, dropout, nan, offset };
+
+/// A timed event (SPEC section 6).
+struct Event {
+  EventType type = EventType::force_pulse;
+  double t_s = 0;
+  double duration_s = 0;    // force pulse and sensor faults; 0 = until the end
+  double force_n = 0;       // force_pulse: horizontal at the body COM, +y
+  double rider_mass_kg = 0; // rider_mass: the new mass
+  SensorId sensor = SensorId::gyro;
+  SensorFault fault = SensorFault::stuck;
+  double offset = 0; // sensor_fault offset: deg or deg/s
+  int line = 0;      // where it was defined, for messages
+};
+
+enum class VehicleModel { wip, cartpole };
+
+struct Scenario {
+  std::string name = "default";
+  std::string source = "<defaults>"; // file or built-in name, for messages
+  std::uint64_t seed = 1;
+  RunParams run;
+  InitialState initial;
+  OuterLoop outer;
+  VehicleModel model = VehicleModel::wip;
+  WipParams wip;
+  CartPoleParams cartpole;
+  RiderParams rider;
+  SensorParams sensors;
+  DriveParams drive;
+  core::AmlfcParams<double> amlfc = core::default_amlfc_params<double>(); // [controller]
+  std::vector<Event> events;
+};
+
+/// Parses TOML text; `source` names it in errors. Throws io::InputError.
+Scenario parse_scenario(const std::string& text, const std::string& source);
+/// A built-in name (see list_scenarios) or a path to a .toml file.
+Scenario load_scenario(const std::string& name_or_path);
+/// Names of the built-in scenarios.
+std::vector<std::string> list_scenarios();
+/// Applies "section.key=value" (TOML value syntax) as if it were in the file. Throws io::InputError.
+void apply_override(Scenario& s, const std::string& assignment);
+/// Cross-field checks after loading (control period a multiple of the plant step, ...).
+void validate(const Scenario& s);
+
+} // namespace amlfc::sim

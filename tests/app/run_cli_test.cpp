@@ -1,0 +1,71 @@
+// amlfc run and amlfc demo through the binary.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli_support.hpp"
+
+using amlfc::test::Cli;
+using amlfc::test::slurp;
+
+namespace {
+
+TEST_F(Cli, RunPrintsJsonWithEveryMetric) {
+  const auto r = run("run --scenario balance --controller amlfc --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"rmse_deg", "fell", "settling_s", "peak_theta_deg", "final_y_error_m", "rms_duty", "saturated_s"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["fell"], false);
+  EXPECT_EQ(j["scenario"], "balance");
+  EXPECT_GT(j["rmse_deg"].get<double>(), 0.0);
+}
+
+TEST_F(Cli, RunWritesTheSameCsvTwiceAndHonoursSet) {
+  const auto a = dir_ / "a.csv", b = dir_ / "b.csv", c = dir_ / "c.csv";
+  ASSERT_EQ(run("run --scenario move_forward --out '" + a.string() + "'").code, 0);
+  ASSERT_EQ(run("run --scenario move_forward --out '" + b.string() + "'").code, 0);
+  EXPECT_EQ(slurp(a), slurp(b));
+  EXPECT_GT(slurp(a).size(), 100000u);
+  ASSERT_EQ(run("run --scenario move_forward --set scenario.seed=9 --out '" + c.string() + "'").code, 0);
+  EXPECT_NE(slurp(a), slurp(c));
+}
+
+TEST_F(Cli, RunReadsAScenarioFile) {
+  const auto f = file("mine.toml", "[scenario]\nduration_s = 3\n[initial]\ntheta_deg = 2\n");
+  const auto r = run("run --scenario '" + f.string() + "' --controller fuzzy --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["simulated_s"].get<double>(), 3.0, 1e-9);
+}
+
+TEST_F(Cli, RunRefusesBadInputWithCode2AndNoFile) {
+  const auto out = dir_ / "never.csv";
+  const auto bad_set = run("run --set vehicle.rider_mass_kg=-1 --out '" + out.string() + "'");
+  EXPECT_EQ(bad_set.code, 2);
+  EXPECT_NE(bad_set.err.find("vehicle.rider_mass_kg"), std::string::npos) << bad_set.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(run("run --scenario nowhere").code, 2);
+  EXPECT_EQ(run("run --controller pidd").code, 2);
+  const auto f = file("bad.toml", "[vehicle]\nrider_mass_kg = \"heavy\"\n");
+  const auto r = run("run --scenario '" + f.string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(f.string() + ":2:"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, RunListsTheBuiltInScenarios) {
+  const auto r = run("run --list");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, "balance\nnonzero_initial\nmove_forward\nparameter_uncertainty\nrobustness\n");
+}
+
+TEST_F(Cli, DemoSummarisesTheFiveScenarios) {
+  const auto r = run("demo");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name :
+       {"balance", "nonzero_initial", "move_forward", "parameter_uncertainty", "robustness"})
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  EXPECT_EQ(r.out.find("FELL"), std::string::npos) << r.out;
+}
+
+} // namespace

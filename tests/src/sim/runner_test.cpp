@@ -1,0 +1,123 @@
+#include "sim/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace amlfc::sim {
+namespace {
+
+TEST(Runner, TheFiveScenariosRunWithoutFallingWithBothControllers) {
+  for (const auto& name : list_scenarios()) {
+    const auto s = load_scenario(name);
+    for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy}) {
+      const auto r = run(s, kind, false);
+      EXPECT_FALSE(r.metrics.fell) << name << " " << to_string(kind);
+      EXPECT_TRUE(std::isfinite(r.metrics.rmse_deg)) << name;
+      EXPECT_EQ(r.metrics.invalid_outputs, 0) << name << " " << to_string(kind);
+      EXPECT_NEAR(r.metrics.simulated_s, 20.0, 1e-9) << name;
+    }
+  }
+}
+
+TEST(Runner, SameSeedGivesByteIdenticalCsvAndAnotherSeedDoesNot) {
+  auto s = load_scenario("robustness");
+  const std::string a = to_csv(run(s, ControllerKind::amlfc, true));
+  const std::string b = to_csv(run(s, ControllerKind::amlfc, true));
+  EXPECT_EQ(a, b);
+  s.seed += 1;
+  EXPECT_NE(to_csv(run(s, ControllerKind::amlfc, true)), a);
+}
+
+TEST(Runner, RmseIsEq23OverTheFirst4000SamplesOfTheCsv) {
+  const auto r = run(load_scenario("nonzero_initial"), ControllerKind::amlfc, true);
+  ASSERT_GE(r.samples.size(), 4000u);
+  double sum = 0;
+  for (std::size_t k = 0; k < 4000; ++k) {
+    const double e = r.samples[k].ref_deg - r.samples[k].theta_deg;
+    sum += e * e;
+  }
+  EXPECT_NEAR(r.metrics.rmse_deg, std::sqrt(sum / 4000), 1e-12);
+  EXPECT_EQ(r.samples.size(), 4001u); // t = 0 .. 20 s inclusive at 5 ms
+  EXPECT_NEAR(r.samples[1].t_s - r.samples[0].t_s, 0.005, 1e-12);
+  EXPECT_NEAR(r.metrics.peak_theta_deg, 5.0, 1.0); // starts at 5 deg and recovers
+}
+
+TEST(Runner, CsvHasTheRequiredColumnsAndOneRowPerSample) {
+  const auto r = run(load_scenario("balance"), ControllerKind::amlfc, true);
+  const std::string csv = to_csv(r);
+  std::istringstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  for (const char* col : {"t_s", "theta_deg", "rate_dps", "y_m", "v_mps", "ref_deg", "e_deg", "de_dps", "u",
+                          "duty", "tilt_counts", "gyro_counts", "theta_meas_deg", "rate_meas_dps",
+                          "e_mean_0_deg", "de_width_4_dps", "beta_m", "beta_v"})
+    EXPECT_NE(("," + header + ",").find("," + std::string(col) + ","), std::string::npos) << col;
+  std::size_t rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, r.samples.size());
+}
+
+TEST(Runner, MoveForwardReachesTheTarget) {
+  const auto r = run(load_scenario("move_forward"), ControllerKind::amlfc, true);
+  // Measured 0.156 m short at 20 s: the outer loop's defaults approach slowly (docs/SIMULATOR.md).
+  EXPECT_LT(std::abs(r.metrics.final_y_error_m), 0.25);
+  EXPECT_GT(r.samples[1200].y_m, 0.2); // moving at 6 s
+}
+
+TEST(Runner, ThePushShowsInTheForceAndTheAngle) {
+  const auto s = load_scenario("robustness");
+  const auto r = run(s, ControllerKind::amlfc, true);
+  double peak_force = 0, peak_after = 0;
+  for (const auto& row : r.samples) {
+    if (row.t_s >= 15 && row.t_s < 15.05) peak_force = std::max(peak_force, row.force_n);
+    if (row.t_s >= 15) peak_after = std::max(peak_after, std::abs(row.theta_deg));
+  }
+  EXPECT_GT(peak_force, 400);
+  auto calm = s;
+  calm.events.clear();
+  double calm_after = 0;
+  for (const auto& row : run(calm, ControllerKind::amlfc, true).samples)
+    if (row.t_s >= 15) calm_after = std::max(calm_after, std::abs(row.theta_deg));
+  EXPECT_GT(peak_after, calm_after);
+}
+
+TEST(Runner, ParameterFaultIsAbsorbedByAmlfcAndDisablesTheFixedSets) {
+  const auto s = load_scenario("parameter_uncertainty");
+  const auto a = run(s, ControllerKind::amlfc, true);
+  const auto& after = a.samples[2100];         // 10.5 s; the fault hit at 10 s
+  EXPECT_LT(after.e_mean[0], after.e_mean[1]); // repaired back below NS
+  EXPECT_GT(after.e_width[0], 0.0);
+  EXPECT_LT(after.de_mean[0], after.de_mean[1]);
+  const auto f = run(s, ControllerKind::fuzzy, true);
+  EXPECT_EQ(f.samples[1900].e_mean[0], -5.0); // 9.5 s: untouched
+  const auto& broken = f.samples[2100];
+  EXPECT_LT(broken.e_mean[0], broken.e_mean[1]); // NB no longer fires; its mean sits by NS
+  EXPECT_NEAR(broken.e_mean[0], broken.e_mean[1], 1e-3);
+  EXPECT_FALSE(f.metrics.fell);
+}
+
+TEST(Runner, NanSensorGivesZeroDutyNotANumber) {
+  auto s = load_scenario("balance");
+  s.run.duration_s = 2;
+  Event e;
+  e.type = EventType::sensor_fault;
+  e.sensor = SensorId::gyro;
+  e.fault = SensorFault::nan;
+  e.t_s = 1.0;
+  e.duration_s = 0.02;
+  s.events.push_back(e);
+  const auto r = run(s, ControllerKind::amlfc, true);
+  EXPECT_GT(r.metrics.invalid_outputs, 0);
+  for (const auto& row : r.samples) {
+    ASSERT_TRUE(std::isfinite(row.duty));
+    if (!row.valid) {
+      EXPECT_EQ(row.duty, 0.0);
+    }
+  }
+}
+
+} // namespace
+} // namespace amlfc::sim

@@ -1,0 +1,163 @@
+#include "sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/io.hpp"
+
+namespace amlfc::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Scenario, EmptyFileGivesEveryDefault) {
+  const auto s = parse_scenario("", "empty.toml");
+  EXPECT_EQ(s.run.duration_s, 20);
+  EXPECT_EQ(s.run.control_period_s, 0.005);
+  EXPECT_EQ(s.run.plant_dt_s, 0.001);
+  EXPECT_EQ(s.initial.theta_deg, 0);
+  EXPECT_EQ(s.outer.k_y_deg_per_m, 3);
+  EXPECT_EQ(s.outer.k_v_deg_per_mps, 4);
+  EXPECT_EQ(s.outer.theta_ref_max_deg, 4);
+  EXPECT_EQ(s.outer.ramp_s, 8);
+  EXPECT_EQ(s.wip.rider_mass_kg, 100);
+  EXPECT_EQ(s.sensors.gyro_bias_dps, 0.5);
+  EXPECT_EQ(s.model, VehicleModel::wip);
+  EXPECT_TRUE(s.events.empty());
+}
+
+TEST(Scenario, TheInterfaceKeysExistAndLand) {
+  const auto s = parse_scenario(R"(
+[scenario]
+duration_s = 12.5
+seed = 42
+control_period_s = 0.01
+[initial]
+theta_deg = 7
+[target]
+y_m = 2
+[vehicle]
+model = "cartpole"
+rider_mass_kg = 80
+rider_com_height_m = 1.0
+[sensors]
+inclinometer_noise_deg = 0.3
+gyro_noise_dps = 1.5
+gyro_bias_dps = -0.2
+[drive]
+supply_v = 36
+)",
+                                "keys.toml");
+  EXPECT_EQ(s.run.duration_s, 12.5);
+  EXPECT_EQ(s.seed, 42u);
+  EXPECT_EQ(s.run.control_period_s, 0.01);
+  EXPECT_EQ(s.initial.theta_deg, 7);
+  EXPECT_EQ(s.outer.y_m, 2);
+  EXPECT_EQ(s.model, VehicleModel::cartpole);
+  EXPECT_EQ(s.wip.rider_mass_kg, 80);
+  EXPECT_EQ(s.wip.rider_com_height_m, 1.0);
+  EXPECT_EQ(s.sensors.inclinometer_noise_deg, 0.3);
+  EXPECT_EQ(s.sensors.gyro_noise_dps, 1.5);
+  EXPECT_EQ(s.sensors.gyro_bias_dps, -0.2);
+  EXPECT_EQ(s.wip.supply_v, 36);
+}
+
+TEST(Scenario, EventsAreRead) {
+  const auto s = parse_scenario(R"(
+[[events]]
+type = "force_pulse"
+t_s = 15
+duration_s = 0.05
+force_n = 500
+[[events]]
+type = "sensor_fault"
+t_s = 3
+sensor = "inclinometer"
+fault = "offset"
+offset = 2.5
+)",
+                                "events.toml");
+  ASSERT_EQ(s.events.size(), 2u);
+  EXPECT_EQ(s.events[0].type, EventType::force_pulse);
+  EXPECT_EQ(s.events[0].force_n, 500);
+  EXPECT_EQ(s.events[0].line, 2);
+  EXPECT_EQ(s.events[1].sensor, SensorId::inclinometer);
+  EXPECT_EQ(s.events[1].fault, SensorFault::offset);
+  EXPECT_EQ(s.events[1].offset, 2.5);
+}
+
+TEST(Scenario, TheFivePaperScenariosAreBuiltIn) {
+  const auto names = list_scenarios();
+  const std::vector<std::string> expected = {"balance", "nonzero_initial", "move_forward",
+                                             "parameter_uncertainty", "robustness"};
+  ASSERT_GE(names.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_EQ(names[k], expected[k]);
+  EXPECT_EQ(load_scenario("nonzero_initial").initial.theta_deg, 5);
+  EXPECT_EQ(load_scenario("move_forward").outer.y_m, 1.0);
+  const auto pu = load_scenario("parameter_uncertainty");
+  ASSERT_EQ(pu.events.size(), 1u);
+  EXPECT_EQ(pu.events[0].type, EventType::parameter_fault);
+  EXPECT_EQ(pu.events[0].t_s, 10);
+  const auto rb = load_scenario("robustness");
+  ASSERT_EQ(rb.events.size(), 1u);
+  EXPECT_EQ(rb.events[0].force_n, 500);
+  EXPECT_EQ(rb.events[0].duration_s, 0.05);
+}
+
+TEST(Scenario, OverridesUseTheSameChecksAsFiles) {
+  auto s = load_scenario("balance");
+  apply_override(s, "vehicle.rider_mass_kg=75");
+  apply_override(s, "vehicle.model=\"cartpole\"");
+  EXPECT_EQ(s.wip.rider_mass_kg, 75);
+  EXPECT_EQ(s.model, VehicleModel::cartpole);
+  EXPECT_THROW(apply_override(s, "vehicle.rider_mass_kg=-1"), io::InputError);
+  EXPECT_THROW(apply_override(s, "vehicle.no_such_key=1"), io::InputError);
+  EXPECT_THROW(apply_override(s, "nodot=1"), io::InputError);
+  try {
+    apply_override(s, "sensors.gyro_noise_dps=\"x\"");
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensors.gyro_noise_dps"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scenario, UnknownNameOrMissingFileSaysWhatExists) {
+  try {
+    load_scenario("no_such_scenario");
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("balance"), std::string::npos) << e.what();
+  }
+}
+
+/// Every malformed scenario of the corpus: the line and the phrase of its "# expect:" header.
+TEST(Scenario, EveryBadFileIsRefusedWithItsExpectedMessage) {
+  const fs::path dir = fs::path(AMLFC_TEST_DATA_DIR) / "bad" / "scenario";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    std::ifstream in(entry.path());
+    std::string first;
+    std::getline(in, first);
+    int line = -1;
+    char phrase[256] = {0};
+    ASSERT_EQ(std::sscanf(first.c_str(), "# expect: line %d: %255[^\n]", &line, phrase), 2) << entry.path();
+    ++files;
+    try {
+      load_scenario(entry.path().string());
+      ADD_FAILURE() << entry.path() << " was accepted";
+    } catch (const io::InputError& e) {
+      const std::string msg = e.what();
+      const std::string where = entry.path().string() + (line > 0 ? ":" + std::to_string(line) + ":" : ":");
+      EXPECT_EQ(msg.rfind(where, 0), 0u) << msg;
+      EXPECT_NE(msg.find(phrase), std::string::npos) << "expected: " << phrase << "\ngot: " << msg;
+    }
+  }
+  EXPECT_GE(files, 15);
+}
+
+} // namespace
+} // namespace amlfc::sim
