@@ -121,3 +121,74 @@ TEST(Runner, NanSensorGivesZeroDutyNotANumber) {
 
 } // namespace
 } // namespace amlfc::sim
+
+namespace amlfc::sim {
+namespace {
+
+Scenario short_balance() {
+  auto s = load_scenario("balance");
+  s.run.duration_s = 3;
+  return s;
+}
+
+Event sensor_fault(SensorId sensor, SensorFault fault, double t, double duration, double offset = 0) {
+  Event e;
+  e.type = EventType::sensor_fault;
+  e.sensor = sensor;
+  e.fault = fault;
+  e.t_s = t;
+  e.duration_s = duration;
+  e.offset = offset;
+  return e;
+}
+
+TEST(Runner, StuckSensorRepeatsItsValueWhileTheFaultLasts) {
+  auto s = short_balance();
+  s.events.push_back(sensor_fault(SensorId::gyro, SensorFault::stuck, 1.0, 0.5));
+  const auto r = run(s, ControllerKind::amlfc, true);
+  const double held = r.samples[200].rate_meas_dps; // t = 1.0 s
+  for (std::size_t k = 200; k < 300; ++k) EXPECT_EQ(r.samples[k].rate_meas_dps, held) << k;
+  EXPECT_NE(r.samples[310].rate_meas_dps, held);
+}
+
+TEST(Runner, OffsetFaultShiftsTheReadingByItsOffset) {
+  auto s = short_balance();
+  const auto clean = run(s, ControllerKind::amlfc, true);
+  s.events.push_back(sensor_fault(SensorId::inclinometer, SensorFault::offset, 2.0, 0, 1.5));
+  const auto r = run(s, ControllerKind::amlfc, true);
+  // Identical until the fault: same seed, same streams.
+  EXPECT_EQ(r.samples[399].theta_meas_deg, clean.samples[399].theta_meas_deg);
+  EXPECT_NEAR(r.samples[400].theta_meas_deg - clean.samples[400].theta_meas_deg, 1.5, 1e-12);
+}
+
+TEST(Runner, DropoutReadsZeroCountsAndTheBottomOfTheRange) {
+  auto s = short_balance();
+  s.events.push_back(sensor_fault(SensorId::inclinometer, SensorFault::dropout, 1.0, 0.01));
+  const auto r = run(s, ControllerKind::amlfc, true);
+  EXPECT_EQ(r.samples[200].tilt_counts, 0);
+  EXPECT_NEAR(r.samples[200].theta_meas_deg, -s.sensors.inclinometer_range_deg, 1e-9);
+  EXPECT_NE(r.samples[190].tilt_counts, 0);
+}
+
+TEST(Runner, RiderMassChangeChangesTheDynamics) {
+  auto s = short_balance();
+  const auto base = run(s, ControllerKind::fuzzy, true);
+  Event e;
+  e.type = EventType::rider_mass;
+  e.t_s = 1.0;
+  e.rider_mass_kg = 50;
+  s.events.push_back(e);
+  const auto r = run(s, ControllerKind::fuzzy, true);
+  EXPECT_EQ(r.samples[199].theta_deg, base.samples[199].theta_deg);
+  EXPECT_NE(r.samples[300].theta_deg, base.samples[300].theta_deg);
+  EXPECT_FALSE(r.metrics.fell);
+}
+
+TEST(Runner, CartPoleModelBalancesToo) {
+  auto s = load_scenario("nonzero_initial");
+  s.model = VehicleModel::cartpole;
+  for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy}) EXPECT_FALSE(run(s, kind, false).metrics.fell);
+}
+
+} // namespace
+} // namespace amlfc::sim
