@@ -119,11 +119,12 @@ struct MassMatrix {
   double a, b, c, det;
 };
 
-MassMatrix wip_mass_matrix(double theta_rad, const Pendulum& pen, const WipParams& p) {
+/// `cos_theta` is passed in: the caller has it from the sin/cos pair it needs anyway.
+MassMatrix wip_mass_matrix(double cos_theta, const Pendulum& pen, const WipParams& p) {
   const double r = p.wheel_radius_m;
   const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2; // J_r = n^2 J_m
   const double a = p.wheel_mass_kg + pen.mass_kg + (p.wheel_inertia_kgm2 + jr) / (r * r);
-  const double b = pen.mass_kg * pen.com_m * std::cos(theta_rad) - jr / r;
+  const double b = pen.mass_kg * pen.com_m * cos_theta - jr / r;
   const double c = pen.inertia_kgm2 + pen.mass_kg * pen.com_m * pen.com_m + jr;
   return {a, b, c, a * c - b * b}; // Delta = a c - b^2
 }
@@ -154,7 +155,7 @@ PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipPar
   // R2 = m g l sin(theta) - tau + F_ext l cos(theta)
   const double r2 = ml * p.gravity_mps2 * s - tau + f * pen.com_m * c;
 
-  const PlantState dx = solve(x, wip_mass_matrix(x.theta_rad, pen, p), r1, r2);
+  const PlantState dx = solve(x, wip_mass_matrix(c, pen, p), r1, r2);
   if (aux) *aux = {mot.current_a, tau, mot.limited, dx.v_mps};
   return dx;
 }
@@ -232,7 +233,7 @@ Linear linearise_wip_analytic(const WipParams& p) {
   //   theta'' = (a m g l theta - (a + b/r) tau + b b_y v) / Delta
   //   y''     = (-b m g l theta + (c/r + b) tau - c b_y v) / Delta
   const Pendulum pen = combined_pendulum(p);
-  const MassMatrix mm = wip_mass_matrix(0, pen, p);
+  const MassMatrix mm = wip_mass_matrix(1, pen, p); // upright: cos 0 = 1
   const double r = p.wheel_radius_m;
   const double mgl = pen.mass_kg * p.gravity_mps2 * pen.com_m;
   const double k_d =

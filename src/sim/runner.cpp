@@ -106,7 +106,7 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
   RunResult res{s.name, to_string(kind), {}, {}};
   Metrics& m = res.metrics;
   // Independent, reproducible streams: same seed, same run, whatever is recorded.
-  std::mt19937_64 rider_rng(s.seed * 2 + 1), sensor_rng(s.seed * 2 + 2);
+  Random rider_rng(s.seed * 2 + 1), sensor_rng(s.seed * 2 + 2);
   WipParams wip = s.wip;
   RiderSway sway(s.rider);
   Sensors sensors(s.sensors);
@@ -194,8 +194,9 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
       if (e.type == EventType::force_pulse && active(e, t)) force += e.force_n;
     in.force_n = force;
     if (record_samples && !res.samples.empty() && k % per_control == 0) res.samples.back().force_n = force;
+    // aux (current, limit, y'') comes from RK4's last stage, evaluated at t + dt: a fifth
+    // evaluation at the new state would cost a fifth of the plant's time for a 1 ms refinement.
     x = rk4(derivative, x, dt);
-    derivative(x); // aux (current, limit, y'') at the new state, for the sensors and the metrics
     if (aux.current_limited || std::abs(duty_cmd) >= 1) ++saturated_steps;
     sensors.sample(x.theta_rad, x.omega_rps, aux.accel_mps2, sensor_rng);
     m.peak_theta_deg = std::max(m.peak_theta_deg, std::abs(x.theta_rad) * kDegPerRad);

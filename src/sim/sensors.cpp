@@ -19,17 +19,6 @@ constexpr double kGravityMps2 = 9.81;
 // Most conversions per reading: the scratch buffers of convert() live on the stack.
 constexpr std::size_t kMaxAveraging = 256;
 
-/// A standard normal deviate from exactly two engine outputs (Box-Muller, cosine branch, no
-/// cached second value). std::normal_distribution's algorithm and its draw count are left to the
-/// library; this way a seed gives the same run with any standard library, and every call
-/// consumes the same amount of the stream whatever the parameters.
-double gaussian(std::mt19937_64& rng) {
-  constexpr double k2pow53 = 0x1.0p-53;
-  const double u1 = (static_cast<double>(rng() >> 11) + 1) * k2pow53; // (0, 1]: log(u1) finite
-  const double u2 = static_cast<double>(rng() >> 11) * k2pow53;       // [0, 1)
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
-}
-
 /// The first field of `fields` that is non-finite or outside [lo, hi], as a message naming it;
 /// nullptr if none. Messages are built once per parameter struct, so the pointers stay valid.
 template <typename S> const char* field_out_of_range(const S& s, std::span<const Field<S>> fields) {
@@ -77,15 +66,18 @@ RiderSway::RiderSway(const RiderParams& p) : p_(p) {
   if (!valid(p, &why)) throw std::invalid_argument(why);
 }
 
-double RiderSway::step(double dt_s, std::mt19937_64& rng) {
+double RiderSway::step(double dt_s, Random& rng) {
   if (!std::isfinite(dt_s) || !(dt_s > 0)) return force_n_; // no time passes, no draw
   // Exact discretisation of dF = -F/tau dt + sigma sqrt(2/tau) dW: over dt the process decays by
   // phi = exp(-dt/tau) and gains independent variance sigma^2 (1 - phi^2), so the stationary
   // variance sigma^2 is the same for every dt. 1 - phi^2 = -expm1(-2 dt/tau) keeps its digits
   // when dt << tau.
-  const double phi = std::exp(-dt_s / p_.sway_tau_s);
-  const double kick = p_.sway_sigma_n * std::sqrt(-std::expm1(-2 * dt_s / p_.sway_tau_s));
-  force_n_ = phi * force_n_ + kick * gaussian(rng);
+  if (dt_s != dt_s_) {
+    dt_s_ = dt_s;
+    phi_ = std::exp(-dt_s / p_.sway_tau_s);
+    kick_n_ = p_.sway_sigma_n * std::sqrt(-std::expm1(-2 * dt_s / p_.sway_tau_s));
+  }
+  force_n_ = phi_ * force_n_ + kick_n_ * rng.normal();
   return force_n_;
 }
 
@@ -155,12 +147,12 @@ void Sensors::reset(double theta_rad, double omega_rps) {
   core::settle(filter_, gyro_state_, rate_filtered_dps_);
 }
 
-void Sensors::sample(double theta_rad, double omega_rps, double accel_mps2, std::mt19937_64& rng) {
+void Sensors::sample(double theta_rad, double omega_rps, double accel_mps2, Random& rng) {
   // Fixed order of draws, each made whatever the parameters (a zero sigma scales its draw to 0):
   // switching one source off leaves every other source's sequence unchanged.
-  const double z_tilt = gaussian(rng);
-  const double z_gyro = gaussian(rng);
-  const double z_drift = gaussian(rng);
+  const double z_tilt = rng.normal();
+  const double z_gyro = rng.normal();
+  const double z_drift = rng.normal();
 
   // An accelerometer-type tilt sensor measures the specific force a - g = (y'', +g) in the
   // vehicle's plane and reads the angle between its own axis and that apparent vertical. Forward
@@ -180,7 +172,7 @@ void Sensors::sample(double theta_rad, double omega_rps, double accel_mps2, std:
   rate_filtered_dps_ = core::step(filter_, gyro_state_, rate_dps);
 }
 
-RawReading Sensors::convert(std::mt19937_64& rng) const {
+RawReading Sensors::convert(Random& rng) const {
   // Algorithm 1: MAX197_CT() converts both channels, tilt (a = 0) then gyro (a = 1), AT times
   // about a microsecond apart, so every conversion sees the same filtered value and differs only
   // by the converter's own noise. A NaN input yields code 0 (see core::quantise).
@@ -188,8 +180,8 @@ RawReading Sensors::convert(std::mt19937_64& rng) const {
   const double tilt_noise_deg = p_.adc_noise_lsb * core::lsb(tilt_adc_);
   const double gyro_noise_dps = p_.adc_noise_lsb * core::lsb(gyro_adc_);
   for (std::size_t k = 0; k < averaging_; ++k) {
-    tilt[k] = core::quantise(tilt_adc_, tilt_filtered_deg_ + tilt_noise_deg * gaussian(rng)).counts;
-    gyro[k] = core::quantise(gyro_adc_, rate_filtered_dps_ + gyro_noise_dps * gaussian(rng)).counts;
+    tilt[k] = core::quantise(tilt_adc_, tilt_filtered_deg_ + tilt_noise_deg * rng.normal()).counts;
+    gyro[k] = core::quantise(gyro_adc_, rate_filtered_dps_ + gyro_noise_dps * rng.normal()).counts;
   }
   return {core::average_counts(std::span(tilt.data(), averaging_)),
           core::average_counts(std::span(gyro.data(), averaging_))};

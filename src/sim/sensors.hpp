@@ -2,11 +2,11 @@
 /// Rider sway and the sensors (SPEC section 6): inclinometer and gyroscope with noise, bias and
 /// drift, the fourth-order Butterworth low-pass of Fig. 5 realised digitally at the sensor sample
 /// rate, 12-bit ADC conversion over each sensor's range and Algorithm 1's averaging of AT
-/// conversions. Deterministic: every random draw comes from the std::mt19937_64 passed in.
+/// conversions. Deterministic: every random draw comes from the sim::Random passed in.
 
+#include "sim/random.hpp"
 #include <cstddef>
 #include <cstdint>
-#include <random>
 #include <span>
 
 #include "amlfc/core/adc.hpp"
@@ -29,12 +29,13 @@ class RiderSway {
 public:
   explicit RiderSway(const RiderParams& p); // throws std::invalid_argument unless valid(p)
   /// Advances dt seconds (exact discretisation of the first-order filter); returns the force, N.
-  double step(double dt_s, std::mt19937_64& rng);
+  double step(double dt_s, Random& rng);
   double force_n() const { return force_n_; }
 
 private:
   RiderParams p_;
   double force_n_ = 0;
+  double dt_s_ = 0, phi_ = 0, kick_n_ = 0; // the discretisation for the last dt (it rarely changes)
 };
 
 struct SensorParams {
@@ -76,9 +77,9 @@ public:
   void reset(double theta_rad, double omega_rps);
   /// Once per sensor sample: true pitch (rad), pitch rate (rad/s) and y'' (m/s^2) through noise,
   /// bias and the analogue filters.
-  void sample(double theta_rad, double omega_rps, double accel_mps2, std::mt19937_64& rng);
+  void sample(double theta_rad, double omega_rps, double accel_mps2, Random& rng);
   /// At a control instant: AT conversions of the filtered signals, averaged as Algorithm 1 does.
-  RawReading convert(std::mt19937_64& rng) const;
+  RawReading convert(Random& rng) const;
   /// Counts to deg and deg/s (what the controller computes from the ADC).
   Reading to_units(const RawReading& raw) const;
   /// Filtered analogue values (deg, deg/s), for logs.

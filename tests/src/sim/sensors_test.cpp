@@ -61,7 +61,7 @@ TEST(RiderSway, StationarySigmaAndCorrelationTimeHoldForEveryStep) {
   const RiderParams p; // 20 N, 0.25 s
   for (double dt : {0.001, 0.005, 0.05}) {
     RiderSway sway(p);
-    std::mt19937_64 rng(42);
+    Random rng(42);
     for (int i = 0; i < int(10 * p.sway_tau_s / dt); ++i) sway.step(dt, rng); // forget F = 0
     std::vector<double> f;
     const auto n = static_cast<std::size_t>(4000 / dt);
@@ -79,13 +79,14 @@ TEST(RiderSway, StationarySigmaAndCorrelationTimeHoldForEveryStep) {
 
 TEST(RiderSway, ZeroOrInvalidStepNeitherMovesNorDraws) {
   RiderSway sway(RiderParams{});
-  std::mt19937_64 a(1), b(1);
+  Random a(1), b(1);
   sway.step(0.01, a);
   const double f = sway.force_n();
   EXPECT_EQ(sway.step(0, a), f);
   EXPECT_EQ(sway.step(-1, a), f);
   EXPECT_EQ(sway.step(std::nan(""), a), f);
-  b.discard(2); // one normal deviate is two engine outputs
+  b.normal();                        // what the one real step drew
+  EXPECT_EQ(a.normal(), b.normal()); // the same spare deviate, then the same stream
   EXPECT_EQ(a(), b());
 }
 
@@ -103,7 +104,7 @@ TEST(RiderSway, RejectsParametersOutsideTheirRange) {
 
 TEST(Sensors, NoiseFreeReadingConvergesToTheTruthWithinHalfAnLsb) {
   const SensorParams p = quiet();
-  std::mt19937_64 rng(3);
+  Random rng(3);
   for (double theta_deg : {0.0, 3.3, -7.77, 12.345, 44.9}) {
     for (double rate_dps : {0.0, 10.0, -123.4}) {
       Sensors s(p);
@@ -119,7 +120,7 @@ TEST(Sensors, GyroBiasShowsAsAnOffsetInTheRateReading) {
   SensorParams p = quiet();
   p.gyro_bias_dps = 2.5;
   Sensors s(p);
-  std::mt19937_64 rng(4);
+  Random rng(4);
   for (int i = 0; i < 500; ++i) s.sample(1 * kRadPerDeg, 0, 0, rng);
   EXPECT_NEAR(s.filtered_rate_dps(), 2.5, 1e-9);
   EXPECT_NEAR(s.to_units(s.convert(rng)).rate_dps, 2.5, gyro_lsb(p) / 2);
@@ -130,7 +131,7 @@ TEST(Sensors, ForwardAccelerationReadsAsBackwardTiltThroughTheCoupling) {
   SensorParams p = quiet();
   p.inclinometer_accel_coupling = 1;
   Sensors s(p);
-  std::mt19937_64 rng(5);
+  Random rng(5);
   for (int i = 0; i < 500; ++i) s.sample(2 * kRadPerDeg, 0, 1.0, rng);
   // A bare accelerometer reads theta - atan(y''/g).
   EXPECT_NEAR(s.filtered_tilt_deg(), 2 - std::atan(1.0 / 9.81) / kRadPerDeg, 1e-9);
@@ -145,7 +146,7 @@ TEST(Sensors, FilterDelaysARampByTheButterworthGroupDelay) {
   // Wc = 2 fs tan(pi fc/fs): 20.76 ms at 20 Hz, 1 kHz. A ramp reads late by that much.
   const SensorParams p = quiet();
   Sensors s(p);
-  std::mt19937_64 rng(6);
+  Random rng(6);
   const double slope_dps = 10; // deg per s, tilt and rate alike
   double t = 0;
   for (int i = 0; i < 1000; ++i) {
@@ -162,7 +163,7 @@ TEST(Sensors, FilterDelaysARampByTheButterworthGroupDelay) {
 TEST(Sensors, FilterDelaysAStepAndThenSettlesOnIt) {
   const SensorParams p = quiet();
   Sensors s(p);
-  std::mt19937_64 rng(7);
+  Random rng(7);
   std::vector<double> y;
   for (int i = 0; i < 300; ++i) {
     s.sample(10 * kRadPerDeg, 0, 0, rng);
@@ -189,7 +190,7 @@ TEST(Sensors, FilteredWhiteNoiseHasTheButterworthNoiseBandwidth) {
   p.inclinometer_noise_deg = 0.2;
   p.gyro_noise_dps = 0.8;
   Sensors s(p);
-  std::mt19937_64 rng(8);
+  Random rng(8);
   std::vector<double> tilt, rate;
   for (int i = 0; i < 500000; ++i) {
     s.sample(0, 0, 0, rng);
@@ -207,7 +208,7 @@ TEST(Sensors, GyroDriftIsARandomWalkOfTheStatedRate) {
   SensorParams p = quiet();
   p.gyro_drift_dps_per_s = 0.3; // (deg/s)/sqrt(s)
   Sensors s(p);
-  std::mt19937_64 rng(9);
+  Random rng(9);
   std::vector<double> increments;
   double last = s.gyro_bias_dps();
   for (int second = 0; second < 2000; ++second) {
@@ -227,7 +228,7 @@ TEST(Sensors, AdcNoiseIsAveragedAndTruncatedAsAlgorithmOnePrints) {
   SensorParams p = quiet();
   p.adc_noise_lsb = 2;
   Sensors s(p);
-  std::mt19937_64 rng(10);
+  Random rng(10);
   const double theta_deg = 100 * tilt_lsb(p); // on a code
   for (int i = 0; i < 500; ++i) s.sample(theta_deg * kRadPerDeg, 0, 0, rng);
   std::vector<double> err;
@@ -240,7 +241,7 @@ TEST(Sensors, AdcNoiseIsAveragedAndTruncatedAsAlgorithmOnePrints) {
 
 TEST(Sensors, SaturatesAtTheAdcRange) {
   const SensorParams p = quiet();
-  std::mt19937_64 rng(11);
+  Random rng(11);
   Sensors s(p);
   for (int i = 0; i < 500; ++i) s.sample(60 * kRadPerDeg, 400 * kRadPerDeg, 0, rng);
   RawReading raw = s.convert(rng);
@@ -266,7 +267,7 @@ TEST(Sensors, MidCodeReadsZero) {
 /// A run of the default (noisy) sensors along a swinging trajectory: raw counts per sample.
 std::vector<RawReading> run(std::uint64_t seed, const SensorParams& p = {}) {
   Sensors s(p);
-  std::mt19937_64 rng(seed);
+  Random rng(seed);
   std::vector<RawReading> out;
   for (int i = 0; i < 2000; ++i) {
     const double t = i / p.sample_hz;
@@ -295,7 +296,7 @@ TEST(Sensors, ResetSettlesTheFiltersOnTheGivenState) {
   SensorParams p = quiet();
   p.gyro_bias_dps = 0.5;
   Sensors s(p);
-  std::mt19937_64 rng(12);
+  Random rng(12);
   s.reset(15 * kRadPerDeg, 20 * kRadPerDeg);
   s.sample(15 * kRadPerDeg, 20 * kRadPerDeg, 0, rng);
   EXPECT_NEAR(s.filtered_tilt_deg(), 15, 1e-9);
@@ -305,7 +306,7 @@ TEST(Sensors, ResetSettlesTheFiltersOnTheGivenState) {
 TEST(Sensors, NanInputReadsTheBottomRailAndDoesNotLatch) {
   const SensorParams p = quiet();
   Sensors s(p);
-  std::mt19937_64 rng(13);
+  Random rng(13);
   for (int i = 0; i < 500; ++i) s.sample(5 * kRadPerDeg, 0, 0, rng);
   s.sample(std::nan(""), 0, 0, rng);
   EXPECT_EQ(s.convert(rng).tilt_counts, 0);
@@ -355,6 +356,30 @@ TEST(SensorParamsValidation, EveryMemberHasAFieldWithItsNameAndItsDefaultInRange
     EXPECT_LE(f.lo, r.*f.member);
     EXPECT_GE(f.hi, r.*f.member);
   }
+}
+
+} // namespace
+} // namespace amlfc::sim
+
+namespace amlfc::sim {
+namespace {
+
+TEST(Random, NormalDeviatesHaveUnitVarianceAndNoCorrelationBetweenPairHalves) {
+  Random r(123);
+  constexpr int n = 400000;
+  double sum = 0, sum2 = 0, cross = 0, prev = 0;
+  for (int k = 0; k < n; ++k) {
+    const double z = r.normal();
+    sum += z;
+    sum2 += z * z;
+    if (k % 2 == 1) cross += z * prev; // the cosine and sine halves of one pair
+    prev = z;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);   // 5 standard errors
+  EXPECT_NEAR(sum2 / n, 1.0, 0.011); // 5 standard errors of the variance
+  EXPECT_NEAR(cross / (n / 2), 0.0, 0.01);
+  Random a(5), b(5);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(a.normal(), b.normal());
 }
 
 } // namespace
