@@ -62,7 +62,7 @@ TEST(Runner, CsvHasTheRequiredColumnsAndOneRowPerSample) {
 
 TEST(Runner, MoveForwardReachesTheTarget) {
   const auto r = run(load_scenario("move_forward"), ControllerKind::amlfc, true);
-  // Measured 0.156 m short at 20 s: the outer loop's defaults approach slowly (docs/SIMULATOR.md).
+  // The outer loop approaches slowly: 0.04 to 0.16 m off at 20 s, depending on the noise streams.
   EXPECT_LT(std::abs(r.metrics.final_y_error_m), 0.25);
   EXPECT_GT(r.samples[1200].y_m, 0.2); // moving at 6 s
 }
