@@ -89,19 +89,24 @@ public:
     return b->get();
   }
 
+  /// A number within [lo, hi] (unit for the message).
+  double in_range(const toml::node& n, const std::string& key, double lo, double hi, const char* unit) const {
+    const double v = number(n, key);
+    if (v < lo || v > hi) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "%g is out of range [%g, %g] %s", v, lo, hi, unit);
+      fail(n, key, msg);
+    }
+    return v;
+  }
+
   /// Sets the field named `key` of `target` if the table has it; false if there is no such key.
   template <typename S>
   bool field(std::span<const Field<S>> fields, S& target, const std::string& section, const std::string& key,
              const toml::node& n) const {
     for (const auto& f : fields) {
       if (key != f.key) continue;
-      const double v = number(n, section + "." + key);
-      if (v < f.lo || v > f.hi) {
-        char range[160];
-        std::snprintf(range, sizeof range, "%g is out of range [%g, %g] %s", v, f.lo, f.hi, f.unit);
-        fail(n, section + "." + key, range);
-      }
-      target.*f.member = v;
+      target.*f.member = in_range(n, section + "." + key, f.lo, f.hi, f.unit);
       return true;
     }
     return false;
@@ -133,24 +138,20 @@ bool read_bounds(const Reader& r, Amlfc& a, const std::string& key, const toml::
     core::SetBounds<double> Amlfc::*bank;
     double core::SetBounds<double>::*member;
     double lo, hi;
+    const char* unit;
   };
+  using B = core::SetBounds<double>;
   static constexpr Bound kBounds[] = {
-      {"e_min_gap_deg", &Amlfc::e_bounds, &core::SetBounds<double>::min_gap, 1e-6, 10},
-      {"e_width_min_deg", &Amlfc::e_bounds, &core::SetBounds<double>::width_min, 1e-6, 100},
-      {"e_width_max_deg", &Amlfc::e_bounds, &core::SetBounds<double>::width_max, 1e-6, 100},
-      {"de_min_gap_dps", &Amlfc::de_bounds, &core::SetBounds<double>::min_gap, 1e-6, 100},
-      {"de_width_min_dps", &Amlfc::de_bounds, &core::SetBounds<double>::width_min, 1e-6, 1000},
-      {"de_width_max_dps", &Amlfc::de_bounds, &core::SetBounds<double>::width_max, 1e-6, 1000},
+      {"e_min_gap_deg", &Amlfc::e_bounds, &B::min_gap, 1e-6, 10, "deg"},
+      {"e_width_min_deg", &Amlfc::e_bounds, &B::width_min, 1e-6, 100, "deg"},
+      {"e_width_max_deg", &Amlfc::e_bounds, &B::width_max, 1e-6, 100, "deg"},
+      {"de_min_gap_dps", &Amlfc::de_bounds, &B::min_gap, 1e-6, 100, "deg/s"},
+      {"de_width_min_dps", &Amlfc::de_bounds, &B::width_min, 1e-6, 1000, "deg/s"},
+      {"de_width_max_dps", &Amlfc::de_bounds, &B::width_max, 1e-6, 1000, "deg/s"},
   };
   for (const auto& b : kBounds) {
     if (key != b.key) continue;
-    const double v = r.number(n, "controller." + key);
-    if (v < b.lo || v > b.hi) {
-      char msg[120];
-      std::snprintf(msg, sizeof msg, "%g is out of range [%g, %g]", v, b.lo, b.hi);
-      r.fail(n, "controller." + key, msg);
-    }
-    (a.*b.bank).*b.member = v;
+    (a.*b.bank).*b.member = r.in_range(n, "controller." + key, b.lo, b.hi, b.unit);
     return true;
   }
   return false;
@@ -239,15 +240,7 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
   for (const auto& [k, n] : t) {
     const std::string key(k.str());
     const std::string name = where + "." + key;
-    auto in = [&](double lo, double hi, const char* unit) {
-      const double v = r.number(n, name);
-      if (v < lo || v > hi) {
-        char msg[160];
-        std::snprintf(msg, sizeof msg, "%g is out of range [%g, %g] %s", v, lo, hi, unit);
-        r.fail(n, name, msg);
-      }
-      return v;
-    };
+    auto in = [&](double lo, double hi, const char* unit) { return r.in_range(n, name, lo, hi, unit); };
     if (key == "type") continue;
     if (key == "t_s")
       ev.t_s = in(0, 1e6, "s");
