@@ -25,7 +25,8 @@ void add_run_command(CLI::App& root) {
   cmd->add_option("--scenario", o->scenario, "A built-in scenario name or a .toml file (see --list)")
       ->type_name("NAME|FILE")
       ->capture_default_str();
-  cmd->add_option("--controller", o->controller, "amlfc or fuzzy (the fixed controller)")
+  cmd->add_option("--controller", o->controller,
+                  "amlfc, fuzzy (the fixed controller) or pid (the paper's gains)")
       ->type_name("NAME")
       ->capture_default_str();
   cmd->add_option("--set", o->sets,

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "amlfc/core/pid.hpp"
 #include "amlfc/core/pwm.hpp"
 #include "io/io.hpp"
 
@@ -21,7 +22,7 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 class Controller {
 public:
   Controller(ControllerKind kind, const Scenario& s)
-      : kind_(kind), amlfc_p_(s.amlfc),
+      : kind_(kind), ts_s_(s.run.control_period_s), amlfc_p_(s.amlfc),
         amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path} {}
 
   core::ControlOutput<double> step(double e_deg, double de_dps, Sample& row) {
@@ -33,6 +34,9 @@ public:
       row.beta_m = amlfc_s_.beta_m;
       row.beta_v = amlfc_s_.beta_v;
       row.p_e = tel_.p_e;
+    } else if (kind_ == ControllerKind::pid) {
+      out = core::step(pid_p_, pid_s_, e_deg, de_dps, ts_s_);
+      row.beta_m = row.beta_v = row.p_e = 0;
     } else {
       out = core::step(fuzzy_p_, fuzzy_s_, e_deg, de_dps);
       row.beta_m = row.beta_v = row.p_e = 0;
@@ -50,6 +54,7 @@ public:
   /// AMLFC repairs it by its invariants at its next step; the fixed controller cannot adapt, so
   /// the broken sets simply stop firing (core::disable_degenerate_sets).
   void parameter_fault() {
+    if (kind_ == ControllerKind::pid) return; // no fuzzy sets to break
     auto& sys = kind_ == ControllerKind::amlfc ? amlfc_s_.sys : fuzzy_p_.sys;
     sys.e.mean[0] = sys.e.width[0] = 0;
     sys.de.mean[0] = sys.de.width[0] = 0;
@@ -58,11 +63,14 @@ public:
 
 private:
   ControllerKind kind_;
+  double ts_s_; // control period, for the PID's integral
   core::AmlfcParams<double> amlfc_p_;
   core::AmlfcState<double> amlfc_s_;
   core::AmlfcTelemetry<double, 5, 5> tel_;
   core::FuzzyParams<double> fuzzy_p_;
   core::FuzzyState fuzzy_s_;
+  core::PidParams<double> pid_p_; // the paper's gains (SPEC section 5)
+  core::PidState<double> pid_s_;
 };
 
 bool active(const Event& e, double t) {
@@ -97,10 +105,18 @@ void apply_sensor_faults(const std::vector<Event>& events, double t, RawReading&
 ControllerKind parse_controller(const std::string& name) {
   if (name == "amlfc") return ControllerKind::amlfc;
   if (name == "fuzzy") return ControllerKind::fuzzy;
-  throw io::InputError("--controller", 0, "'" + name + "' is not a controller: use amlfc or fuzzy");
+  if (name == "pid") return ControllerKind::pid;
+  throw io::InputError("--controller", 0, "'" + name + "' is not a controller: use amlfc, fuzzy or pid");
 }
 
-const char* to_string(ControllerKind k) { return k == ControllerKind::amlfc ? "amlfc" : "fuzzy"; }
+const char* to_string(ControllerKind k) {
+  switch (k) {
+  case ControllerKind::amlfc: return "amlfc";
+  case ControllerKind::fuzzy: return "fuzzy";
+  case ControllerKind::pid: return "pid";
+  }
+  return "?";
+}
 
 RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
   RunResult res{s.name, to_string(kind), {}, {}};

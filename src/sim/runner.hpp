@@ -10,8 +10,8 @@
 
 namespace amlfc::sim {
 
-enum class ControllerKind { amlfc, fuzzy };
-/// "amlfc" or "fuzzy"; throws io::InputError naming the choices.
+enum class ControllerKind { amlfc, fuzzy, pid };
+/// "amlfc", "fuzzy" or "pid"; throws io::InputError naming the choices.
 ControllerKind parse_controller(const std::string& name);
 const char* to_string(ControllerKind k);
 

@@ -1,5 +1,7 @@
 #include "sim/runner.hpp"
 
+#include "io/io.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,10 +11,10 @@
 namespace amlfc::sim {
 namespace {
 
-TEST(Runner, TheFiveScenariosRunWithoutFallingWithBothControllers) {
+TEST(Runner, TheFiveScenariosRunWithoutFallingWithEveryController) {
   for (const auto& name : list_scenarios()) {
     const auto s = load_scenario(name);
-    for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy}) {
+    for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy, ControllerKind::pid}) {
       const auto r = run(s, kind, false);
       EXPECT_FALSE(r.metrics.fell) << name << " " << to_string(kind);
       EXPECT_TRUE(std::isfinite(r.metrics.rmse_deg)) << name;
@@ -184,10 +186,17 @@ TEST(Runner, RiderMassChangeChangesTheDynamics) {
   EXPECT_FALSE(r.metrics.fell);
 }
 
+TEST(Runner, ControllerNamesRoundTrip) {
+  for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy, ControllerKind::pid})
+    EXPECT_EQ(parse_controller(to_string(kind)), kind);
+  EXPECT_THROW(parse_controller("lqr-ish"), io::InputError);
+}
+
 TEST(Runner, CartPoleModelBalancesToo) {
   auto s = load_scenario("nonzero_initial");
   s.model = VehicleModel::cartpole;
-  for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy}) EXPECT_FALSE(run(s, kind, false).metrics.fell);
+  for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy})
+    EXPECT_FALSE(run(s, kind, false).metrics.fell);
 }
 
 } // namespace
