@@ -10,5 +10,6 @@ namespace amlfc::app {
 void add_fis_commands(CLI::App& root);
 void add_demo_command(CLI::App& root);
 void add_run_command(CLI::App& root);
+void add_compare_command(CLI::App& root);
 
 } // namespace amlfc::app

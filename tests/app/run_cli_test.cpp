@@ -69,3 +69,19 @@ TEST_F(Cli, DemoSummarisesTheFiveScenarios) {
 }
 
 } // namespace
+
+namespace {
+
+TEST_F(Cli, CompareWritesOneCsvPerRunAndPrintsJson) {
+  const auto dir = dir_ / "runs";
+  const auto r = run("compare --scenarios balance,robustness --controllers amlfc,pid --json --out '" +
+                     dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["scenarios"]["robustness"]["pid"].contains("rmse_deg"));
+  for (const char* f : {"balance_amlfc.csv", "balance_pid.csv", "robustness_amlfc.csv", "robustness_pid.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  EXPECT_EQ(run("compare --controllers amlfc,nobody").code, 2);
+}
+
+} // namespace

@@ -1,0 +1,74 @@
+// amlfc compare: the paper comparison (Table 2) in simulation.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "io/io.hpp"
+#include "sim/compare.hpp"
+
+namespace amlfc::app {
+namespace {
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const auto comma = list.find(',', start);
+    const auto item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+} // namespace
+
+void add_compare_command(CLI::App& root) {
+  struct Opts {
+    std::string scenarios, controllers = "amlfc,fuzzy,pid", out;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = root.add_subcommand(
+      "compare",
+      "Run every scenario x controller with identical seeds, sensors, drive and outer loop, and\n"
+      "print the paper's Table 2 layout: our RMSE [deg] beside the paper's, then fell, settling [s],\n"
+      "peak angle [deg], final position error [m], RMS duty and saturated time [s].");
+  cmd->add_option("--scenarios", o->scenarios,
+                  "Comma-separated scenario names or files (default: the five built-in)")
+      ->type_name("LIST");
+  cmd->add_option("--controllers", o->controllers, "Comma-separated: amlfc, fuzzy, pid")
+      ->type_name("LIST")
+      ->capture_default_str();
+  cmd->add_flag("--json", o->json,
+                "Print {\"scenarios\": {NAME: {CONTROLLER: {metrics}}}} instead of the table");
+  cmd->add_option("--out", o->out, "Write each run's CSV into this directory as SCENARIO_CONTROLLER.csv")
+      ->type_name("DIR");
+  cmd->callback([o] {
+    const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split(o->scenarios);
+    std::vector<sim::ControllerKind> controllers;
+    for (const auto& name : split(o->controllers)) controllers.push_back(sim::parse_controller(name));
+    if (scenarios.empty() || controllers.empty())
+      throw io::InputError("amlfc compare", 0, "give at least one scenario and one controller");
+    const auto result = sim::compare(scenarios, controllers, !o->out.empty());
+    if (!o->out.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(o->out, ec);
+      if (ec) throw io::InputError(o->out, 0, "cannot create the directory: " + ec.message());
+      for (const auto& row : result.runs)
+        for (const auto& r : row) {
+          const auto stem = std::filesystem::path(r.scenario).stem().string();
+          io::write_atomic((std::filesystem::path(o->out) / (stem + "_" + r.controller + ".csv")).string(),
+                           sim::to_csv(r));
+        }
+    }
+    std::printf("%s", o->json ? (sim::comparison_json(result) + "\n").c_str()
+                              : sim::comparison_text(result).c_str());
+  });
+}
+
+} // namespace amlfc::app

@@ -1,0 +1,92 @@
+#include "sim/compare.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+namespace amlfc::sim {
+
+Comparison compare(const std::vector<std::string>& scenarios, const std::vector<ControllerKind>& controllers,
+                   bool record) {
+  Comparison c{scenarios, controllers, {}};
+  for (const auto& name : scenarios) {
+    const Scenario s = load_scenario(name); // the same seed, sensors, drive and outer loop for all
+    auto& row = c.runs.emplace_back();
+    for (auto kind : controllers) row.push_back(run(s, kind, record));
+  }
+  return c;
+}
+
+std::optional<double> paper_rmse_deg(const std::string& scenario, ControllerKind controller) {
+  // Table 2 of the paper (experiments), columns AMLFC, fuzzy, PID, AFSMC.
+  struct Row {
+    const char* scenario;
+    double amlfc, fuzzy, pid, afsmc;
+  };
+  static constexpr Row kTable2[] = {
+      {"balance", 0.5863, 1.0047, 1.6490, 1.3124},
+      {"nonzero_initial", 1.0076, 1.3528, 2.0411, 1.4492},
+      {"move_forward", 0.9129, 1.3690, 1.8623, 1.9640},
+  };
+  for (const auto& r : kTable2) {
+    if (scenario != r.scenario) continue;
+    switch (controller) {
+    case ControllerKind::amlfc: return r.amlfc;
+    case ControllerKind::fuzzy: return r.fuzzy;
+    case ControllerKind::pid: return r.pid;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string comparison_text(const Comparison& c) {
+  std::string out;
+  char buf[256];
+  auto line = [&](const char* fmt, auto... args) {
+    std::snprintf(buf, sizeof buf, fmt, args...);
+    out += buf;
+  };
+  line("RMSE [deg] of the angle error, eq. 23, N = 4000 (20 s at 200 Hz); paper: Table 2, experiments\n\n");
+  line("%-22s", "scenario");
+  for (auto k : c.controllers) line(" %9s %7s", to_string(k), "paper");
+  out += "\n";
+  for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
+    line("%-22s", c.scenarios[i].c_str());
+    for (std::size_t j = 0; j < c.controllers.size(); ++j) {
+      const auto& m = c.runs[i][j].metrics;
+      const auto paper = paper_rmse_deg(c.scenarios[i], c.controllers[j]);
+      line(" %9.4f", m.rmse_deg);
+      if (paper)
+        line(" %7.4f", *paper);
+      else
+        line(" %7s", "-");
+    }
+    out += "\n";
+  }
+  out += "\nfell / settling [s] / peak |theta| [deg] / final y error [m] / RMS duty [-] / saturated [s]\n\n";
+  for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
+    for (std::size_t j = 0; j < c.controllers.size(); ++j) {
+      const auto& m = c.runs[i][j].metrics;
+      line("%-22s %-6s %-4s %7s %7.2f %+8.3f %6.3f %6.2f\n", j == 0 ? c.scenarios[i].c_str() : "",
+           to_string(c.controllers[j]), m.fell ? "FELL" : "no",
+           std::isfinite(m.settling_s) ? std::to_string(m.settling_s).substr(0, 6).c_str() : "-",
+           m.peak_theta_deg, m.final_y_error_m, m.rms_duty, m.saturated_s);
+    }
+  }
+  return out;
+}
+
+std::string comparison_json(const Comparison& c) {
+  nlohmann::json scen = nlohmann::json::object();
+  for (std::size_t i = 0; i < c.scenarios.size(); ++i)
+    for (std::size_t j = 0; j < c.controllers.size(); ++j) {
+      auto run = nlohmann::json::parse(to_json(c.runs[i][j]));
+      run.erase("scenario");
+      run.erase("controller");
+      scen[c.scenarios[i]][to_string(c.controllers[j])] = run;
+    }
+  return nlohmann::json{{"scenarios", scen}}.dump();
+}
+
+} // namespace amlfc::sim

@@ -1,0 +1,32 @@
+#pragma once
+/// Every scenario x controller with identical seeds, sensors, drive and outer loop, and the
+/// paper's Table 2 (experimental RMSE, deg) beside our simulated RMSE.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/runner.hpp"
+
+namespace amlfc::sim {
+
+struct Comparison {
+  std::vector<std::string> scenarios;
+  std::vector<ControllerKind> controllers;
+  std::vector<std::vector<RunResult>> runs; // [scenario][controller]
+};
+
+/// Runs them all; `record` keeps each run's samples (for --out).
+Comparison compare(const std::vector<std::string>& scenarios, const std::vector<ControllerKind>& controllers,
+                   bool record);
+
+/// The paper's Table 2 value for a scenario and controller, if it has one.
+std::optional<double> paper_rmse_deg(const std::string& scenario, ControllerKind controller);
+
+/// Table 2's layout: per scenario, each controller's RMSE beside the paper's, then fell, settling,
+/// peak angle, final position error and RMS duty.
+std::string comparison_text(const Comparison& c);
+/// {"scenarios": {NAME: {CONTROLLER: {"rmse_deg": ..., "fell": ..., ...}}}}
+std::string comparison_json(const Comparison& c);
+
+} // namespace amlfc::sim

@@ -1,0 +1,38 @@
+#include "sim/compare.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace amlfc::sim {
+namespace {
+
+TEST(Compare, EveryScenarioTimesEveryControllerWithTheSameSetUp) {
+  const std::vector<std::string> scenarios = {"balance", "move_forward"};
+  const std::vector<ControllerKind> controllers = {ControllerKind::amlfc, ControllerKind::fuzzy,
+                                                   ControllerKind::pid};
+  const auto c = compare(scenarios, controllers, false);
+  ASSERT_EQ(c.runs.size(), 2u);
+  ASSERT_EQ(c.runs[0].size(), 3u);
+  // The same as running each alone: compare adds nothing of its own.
+  EXPECT_EQ(c.runs[1][2].metrics.rmse_deg,
+            run(load_scenario("move_forward"), ControllerKind::pid, false).metrics.rmse_deg);
+  const auto j = nlohmann::json::parse(comparison_json(c));
+  for (const auto& s : scenarios)
+    for (const char* k : {"amlfc", "fuzzy", "pid"})
+      for (const char* key :
+           {"rmse_deg", "fell", "settling_s", "peak_theta_deg", "final_y_error_m", "rms_duty"})
+        EXPECT_TRUE(j["scenarios"][s][k].contains(key)) << s << " " << k << " " << key;
+  EXPECT_EQ(j["scenarios"]["balance"]["amlfc"]["rmse_deg"].get<double>(), c.runs[0][0].metrics.rmse_deg);
+  const std::string text = comparison_text(c);
+  EXPECT_NE(text.find("0.5863"), std::string::npos); // the paper's AMLFC balance figure beside ours
+}
+
+TEST(Compare, PaperTable2IsThePrintedOne) {
+  EXPECT_EQ(paper_rmse_deg("balance", ControllerKind::amlfc), 0.5863);
+  EXPECT_EQ(paper_rmse_deg("nonzero_initial", ControllerKind::pid), 2.0411);
+  EXPECT_EQ(paper_rmse_deg("move_forward", ControllerKind::fuzzy), 1.3690);
+  EXPECT_FALSE(paper_rmse_deg("robustness", ControllerKind::amlfc).has_value());
+}
+
+} // namespace
+} // namespace amlfc::sim
