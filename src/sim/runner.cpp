@@ -23,7 +23,7 @@ class Controller {
 public:
   Controller(ControllerKind kind, const Scenario& s)
       : kind_(kind), ts_s_(s.run.control_period_s), amlfc_p_(s.amlfc),
-        amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path} {}
+        amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path}, pid_p_(s.pid) {}
 
   core::ControlOutput<double> step(double e_deg, double de_dps, Sample& row) {
     const core::FuzzySystem<double, 5, 5>* sys = &fuzzy_p_.sys;
@@ -69,7 +69,7 @@ private:
   core::AmlfcTelemetry<double, 5, 5> tel_;
   core::FuzzyParams<double> fuzzy_p_;
   core::FuzzyState fuzzy_s_;
-  core::PidParams<double> pid_p_; // the paper's gains (SPEC section 5)
+  core::PidParams<double> pid_p_; // [pid] of the scenario: the paper's gains by default
   core::PidState<double> pid_s_;
 };
 

@@ -53,6 +53,15 @@ constexpr Field<Amlfc> kControllerFields[] = {
     {"adj_deg", &Amlfc::adj_deg, 0, 10, "deg", "dead zone of the rate update (Algorithm 5)"},
 };
 
+using Pid = core::PidParams<double>;
+constexpr Field<Pid> kPidFields[] = {
+    {"kp", &Pid::kp, 0, 100, "1/deg", "proportional gain on e"},
+    {"ki", &Pid::ki, 0, 100, "1/(deg s)", "integral gain on the integral of e"},
+    {"kd", &Pid::kd, 0, 100, "1/(deg/s)", "derivative gain on de (from the gyro)"},
+    {"u_max", &Pid::u_max, 1e-3, 100, "-", "output saturation"},
+    {"i_limit", &Pid::i_limit, 0, 1e4, "deg s", "bound on the integral"},
+};
+
 /// Reads TOML nodes into the structs; every error names the source, the line and the key.
 class Reader {
 public:
@@ -200,6 +209,8 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
     if (!r.field<RiderParams>(rider_fields(), s.rider, section, key, n)) r.unknown(n, section, key);
   } else if (section == "sensors") {
     if (!r.field<SensorParams>(sensor_fields(), s.sensors, section, key, n)) r.unknown(n, section, key);
+  } else if (section == "pid") {
+    if (!r.field<Pid>(kPidFields, s.pid, section, key, n)) r.unknown(n, section, key);
   } else if (section == "controller") {
     if (key == "path") {
       const std::string p = r.string(n, "controller.path");
@@ -292,14 +303,14 @@ void read_document(const Reader& r, Scenario& s, const toml::table& doc) {
       }
       continue;
     }
-    static const char* const kSections[] = {"scenario", "initial", "target",  "outer",     "vehicle",
-                                            "drive",    "rider",   "sensors", "controller"};
+    static const char* const kSections[] = {"scenario", "initial", "target",  "outer",      "vehicle",
+                                            "drive",    "rider",   "sensors", "controller", "pid"};
     if (std::find_if(std::begin(kSections), std::end(kSections),
                      [&](const char* k) { return section == k; }) == std::end(kSections))
-      r.fail_at(
-          static_cast<int>(k.source().begin.line), section,
-          "unknown section: use scenario, initial, target, outer, vehicle, drive, rider, sensors, controller "
-          "or [[events]]");
+      r.fail_at(static_cast<int>(k.source().begin.line), section,
+                "unknown section: use scenario, initial, target, outer, vehicle, drive, rider, sensors, "
+                "controller, pid "
+                "or [[events]]");
     const auto* table = n.as_table();
     if (!table) r.fail(n, section, "expected a table ([" + section + "])");
     for (const auto& [key, value] : *table) read_section(r, s, section, std::string(key.str()), value);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "amlfc/core/amlfc.hpp"
+#include "amlfc/core/pid.hpp"
 #include "sim/plant.hpp"
 #include "sim/sensors.hpp"
 
@@ -75,6 +76,7 @@ struct Scenario {
   SensorParams sensors;
   DriveParams drive;
   core::AmlfcParams<double> amlfc = core::default_amlfc_params<double>(); // [controller]
+  core::PidParams<double> pid;                                            // [pid]: the paper's gains
   std::vector<Event> events;
 };
 
