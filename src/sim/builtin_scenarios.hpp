@@ -1,5 +1,6 @@
 #pragma once
-/// The scenarios shipped in scenarios/*.toml, compiled into the binary (cmake/embed_scenarios.cmake).
+/// The files shipped in scenarios/*.toml and tuning/*.toml, compiled into the binary
+/// (cmake/embed_scenarios.cmake).
 
 #include <span>
 
@@ -11,5 +12,7 @@ struct BuiltinScenario {
 };
 
 std::span<const BuiltinScenario> builtin_scenarios();
+/// tuning/*.toml: scenario overlays made by `amlfc tune`, e.g. pid_tuned ([pid] gains).
+std::span<const BuiltinScenario> builtin_tuning();
 
 } // namespace amlfc::sim

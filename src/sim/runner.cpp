@@ -12,6 +12,7 @@
 #include "amlfc/core/pid.hpp"
 #include "amlfc/core/pwm.hpp"
 #include "io/io.hpp"
+#include "sim/tune.hpp"
 
 namespace amlfc::sim {
 namespace {
@@ -23,7 +24,8 @@ class Controller {
 public:
   Controller(ControllerKind kind, const Scenario& s)
       : kind_(kind), ts_s_(s.run.control_period_s), amlfc_p_(s.amlfc),
-        amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path}, pid_p_(s.pid) {}
+        amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path},
+        pid_p_(kind == ControllerKind::pid_tuned ? tuned_pid_params() : s.pid) {}
 
   core::ControlOutput<double> step(double e_deg, double de_dps, Sample& row) {
     const core::FuzzySystem<double, 5, 5>* sys = &fuzzy_p_.sys;
@@ -34,7 +36,7 @@ public:
       row.beta_m = amlfc_s_.beta_m;
       row.beta_v = amlfc_s_.beta_v;
       row.p_e = tel_.p_e;
-    } else if (kind_ == ControllerKind::pid) {
+    } else if (kind_ == ControllerKind::pid || kind_ == ControllerKind::pid_tuned) {
       out = core::step(pid_p_, pid_s_, e_deg, de_dps, ts_s_);
       row.beta_m = row.beta_v = row.p_e = 0;
     } else {
@@ -54,7 +56,7 @@ public:
   /// AMLFC repairs it by its invariants at its next step; the fixed controller cannot adapt, so
   /// the broken sets simply stop firing (core::disable_degenerate_sets).
   void parameter_fault() {
-    if (kind_ == ControllerKind::pid) return; // no fuzzy sets to break
+    if (kind_ == ControllerKind::pid || kind_ == ControllerKind::pid_tuned) return; // no fuzzy sets
     auto& sys = kind_ == ControllerKind::amlfc ? amlfc_s_.sys : fuzzy_p_.sys;
     sys.e.mean[0] = sys.e.width[0] = 0;
     sys.de.mean[0] = sys.de.width[0] = 0;
@@ -106,7 +108,9 @@ ControllerKind parse_controller(const std::string& name) {
   if (name == "amlfc") return ControllerKind::amlfc;
   if (name == "fuzzy") return ControllerKind::fuzzy;
   if (name == "pid") return ControllerKind::pid;
-  throw io::InputError("--controller", 0, "'" + name + "' is not a controller: use amlfc, fuzzy or pid");
+  if (name == "pid-tuned") return ControllerKind::pid_tuned;
+  throw io::InputError("--controller", 0,
+                       "'" + name + "' is not a controller: use amlfc, fuzzy, pid or pid-tuned");
 }
 
 const char* to_string(ControllerKind k) {
@@ -114,6 +118,7 @@ const char* to_string(ControllerKind k) {
   case ControllerKind::amlfc: return "amlfc";
   case ControllerKind::fuzzy: return "fuzzy";
   case ControllerKind::pid: return "pid";
+  case ControllerKind::pid_tuned: return "pid-tuned";
   }
   return "?";
 }
