@@ -29,7 +29,7 @@ std::vector<std::string> split(const std::string& list) {
 
 void add_compare_command(CLI::App& root) {
   struct Opts {
-    std::string scenarios, controllers = "amlfc,fuzzy,pid", out;
+    std::string scenarios, controllers = "amlfc,fuzzy,pid,afsmc,lqr,pid-tuned", out;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
@@ -41,7 +41,8 @@ void add_compare_command(CLI::App& root) {
   cmd->add_option("--scenarios", o->scenarios,
                   "Comma-separated scenario names or files (default: the five built-in)")
       ->type_name("LIST");
-  cmd->add_option("--controllers", o->controllers, "Comma-separated: amlfc, fuzzy, pid")
+  cmd->add_option("--controllers", o->controllers,
+                  "Comma-separated: amlfc, fuzzy, pid, afsmc, lqr, pid-tuned")
       ->type_name("LIST")
       ->capture_default_str();
   cmd->add_flag("--json", o->json,

@@ -35,7 +35,9 @@ std::optional<double> paper_rmse_deg(const std::string& scenario, ControllerKind
     case ControllerKind::amlfc: return r.amlfc;
     case ControllerKind::fuzzy: return r.fuzzy;
     case ControllerKind::pid: return r.pid;
-    case ControllerKind::pid_tuned: return std::nullopt; // not in the paper
+    case ControllerKind::afsmc: return r.afsmc;
+    case ControllerKind::pid_tuned:
+    case ControllerKind::lqr: return std::nullopt; // not in the paper
     }
   }
   return std::nullopt;

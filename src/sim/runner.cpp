@@ -9,8 +9,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "amlfc/core/afsmc.hpp"
+#include "amlfc/core/lqr.hpp"
 #include "amlfc/core/pid.hpp"
 #include "amlfc/core/pwm.hpp"
+#include "design/lqr_design.hpp"
 #include "io/io.hpp"
 #include "sim/tune.hpp"
 
@@ -19,29 +22,53 @@ namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-/// The controller under test behind one step(e, de) call, with the parameter fault.
+/// What the controllers may use at a control instant: the errors of SPEC section 2 and the
+/// measured state (the encoder gives y and v exactly).
+struct ControlInputs {
+  double e_deg, de_dps;       // theta_ref - theta, theta'_ref - theta' (gyro)
+  double theta_deg, rate_dps; // the readings
+  double ref_accel_dps2;      // theta''_ref of the filtered reference
+  double y_err_m, v_mps;      // y - y_target, y'
+};
+
+/// The controller under test behind one step, with its own output-to-duty mapping and the
+/// parameter fault.
 class Controller {
 public:
   Controller(ControllerKind kind, const Scenario& s)
       : kind_(kind), ts_s_(s.run.control_period_s), amlfc_p_(s.amlfc),
         amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path},
-        pid_p_(kind == ControllerKind::pid_tuned ? tuned_pid_params() : s.pid) {}
+        pid_p_(kind == ControllerKind::pid_tuned ? tuned_pid_params() : s.pid), afsmc_p_(afsmc_params(s)),
+        afsmc_s_(core::initial_state(afsmc_p_)),
+        // LQR keeps its nominal design (default vehicle, 100 kg rider) whatever the scenario's rider.
+        lqr_p_(kind == ControllerKind::lqr ? design::lqr_params(design::design_lqr(WipParams{}, ts_s_))
+                                           : core::LqrParams<double>{}) {}
 
-  core::ControlOutput<double> step(double e_deg, double de_dps, Sample& row) {
+  core::ControlOutput<double> step(const ControlInputs& in, Sample& row) {
     const core::FuzzySystem<double, 5, 5>* sys = &fuzzy_p_.sys;
     core::ControlOutput<double> out;
-    if (kind_ == ControllerKind::amlfc) {
-      out = core::step(amlfc_p_, amlfc_s_, e_deg, de_dps, &tel_);
+    row.beta_m = row.beta_v = row.p_e = 0;
+    switch (kind_) {
+    case ControllerKind::amlfc:
+      out = core::step(amlfc_p_, amlfc_s_, in.e_deg, in.de_dps, &tel_);
       sys = &amlfc_s_.sys;
       row.beta_m = amlfc_s_.beta_m;
       row.beta_v = amlfc_s_.beta_v;
       row.p_e = tel_.p_e;
-    } else if (kind_ == ControllerKind::pid || kind_ == ControllerKind::pid_tuned) {
-      out = core::step(pid_p_, pid_s_, e_deg, de_dps, ts_s_);
-      row.beta_m = row.beta_v = row.p_e = 0;
-    } else {
-      out = core::step(fuzzy_p_, fuzzy_s_, e_deg, de_dps);
-      row.beta_m = row.beta_v = row.p_e = 0;
+      break;
+    case ControllerKind::pid:
+    case ControllerKind::pid_tuned: out = core::step(pid_p_, pid_s_, in.e_deg, in.de_dps, ts_s_); break;
+    case ControllerKind::fuzzy: out = core::step(fuzzy_p_, fuzzy_s_, in.e_deg, in.de_dps); break;
+    case ControllerKind::afsmc:
+      out = core::step(
+          afsmc_p_, afsmc_s_,
+          core::AfsmcInput<double>{in.e_deg, in.de_dps, in.theta_deg, in.rate_dps, in.ref_accel_dps2}, ts_s_);
+      break;
+    case ControllerKind::lqr:
+      out = core::step(
+          lqr_p_, lqr_s_,
+          core::LqrInput<double>{in.theta_deg / kDegPerRad, in.rate_dps / kDegPerRad, in.y_err_m, in.v_mps});
+      break;
     }
     for (std::size_t k = 0; k < 5; ++k) {
       row.e_mean[k] = sys->e.mean[k];
@@ -52,11 +79,21 @@ public:
     return out;
   }
 
+  /// The duty command for an output: -k_out U for the model-free controllers (SPEC section 2),
+  /// -u_c / supply for AFSMC's volts, LQR's duty as it is.
+  double duty(double u, const Scenario& s) const {
+    switch (kind_) {
+    case ControllerKind::afsmc: return -u / s.wip.supply_v;
+    case ControllerKind::lqr: return u;
+    default: return -s.drive.k_out * u;
+    }
+  }
+
   /// The parameter-uncertainty case (Fig. 16): the NB set of E and of DE get mean 0 and width 0.
   /// AMLFC repairs it by its invariants at its next step; the fixed controller cannot adapt, so
   /// the broken sets simply stop firing (core::disable_degenerate_sets).
   void parameter_fault() {
-    if (kind_ == ControllerKind::pid || kind_ == ControllerKind::pid_tuned) return; // no fuzzy sets
+    if (kind_ != ControllerKind::amlfc && kind_ != ControllerKind::fuzzy) return; // no such fuzzy sets
     auto& sys = kind_ == ControllerKind::amlfc ? amlfc_s_.sys : fuzzy_p_.sys;
     sys.e.mean[0] = sys.e.width[0] = 0;
     sys.de.mean[0] = sys.de.width[0] = 0;
@@ -73,6 +110,16 @@ private:
   core::FuzzyState fuzzy_s_;
   core::PidParams<double> pid_p_; // [pid] of the scenario: the paper's gains by default
   core::PidState<double> pid_s_;
+  core::AfsmcParams<double> afsmc_p_;
+  core::AfsmcState<double> afsmc_s_;
+  core::LqrParams<double> lqr_p_;
+  core::LqrState lqr_s_;
+
+  static core::AfsmcParams<double> afsmc_params(const Scenario& s) {
+    auto p = core::default_afsmc_params<double>();
+    p.u_max_v = s.wip.supply_v; // the H-bridge's supply
+    return p;
+  }
 };
 
 bool active(const Event& e, double t) {
@@ -109,8 +156,10 @@ ControllerKind parse_controller(const std::string& name) {
   if (name == "fuzzy") return ControllerKind::fuzzy;
   if (name == "pid") return ControllerKind::pid;
   if (name == "pid-tuned") return ControllerKind::pid_tuned;
+  if (name == "afsmc") return ControllerKind::afsmc;
+  if (name == "lqr") return ControllerKind::lqr;
   throw io::InputError("--controller", 0,
-                       "'" + name + "' is not a controller: use amlfc, fuzzy, pid or pid-tuned");
+                       "'" + name + "' is not a controller: use amlfc, fuzzy, pid, afsmc, lqr or pid-tuned");
 }
 
 const char* to_string(ControllerKind k) {
@@ -119,6 +168,8 @@ const char* to_string(ControllerKind k) {
   case ControllerKind::fuzzy: return "fuzzy";
   case ControllerKind::pid: return "pid";
   case ControllerKind::pid_tuned: return "pid-tuned";
+  case ControllerKind::afsmc: return "afsmc";
+  case ControllerKind::lqr: return "lqr";
   }
   return "?";
 }
@@ -146,7 +197,7 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
   sensors.reset(x.theta_rad, x.omega_rps); // the analogue filters were on before t = 0
   std::vector<bool> fired(s.events.size(), false);
   std::vector<double> stuck(s.events.size(), std::numeric_limits<double>::quiet_NaN());
-  double ref_prev = 0, duty_cmd = 0, sum_e2 = 0, sum_d2 = 0, last_outside = 0;
+  double ref_prev = 0, ref_rate_prev = 0, duty_cmd = 0, sum_e2 = 0, sum_d2 = 0, last_outside = 0;
   long control_samples = 0, rmse_n = 0, saturated_steps = 0;
   const long rmse_cap = std::lround(s.run.rmse_samples);
   if (record_samples) res.samples.reserve(static_cast<std::size_t>(steps / per_control + 1));
@@ -174,10 +225,13 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
       const double ref_rate = (ref - ref_prev) / ts;
       ref_prev = ref;
       const double e = ref - reading.theta_deg, de = ref_rate - reading.rate_dps; // SPEC section 2
+      const double ref_accel = control_samples == 0 ? 0 : (ref_rate - ref_rate_prev) / ts;
+      ref_rate_prev = ref_rate;
       Sample row{};
-      const auto out = controller.step(e, de, row);
+      const auto out = controller.step(
+          {e, de, reading.theta_deg, reading.rate_dps, ref_accel, x.y_m - y_target, x.v_mps}, row);
       if (!out.valid()) ++m.invalid_outputs;
-      duty_cmd = out.valid() ? -s.drive.k_out * out.u : 0.0;              // never a non-finite duty
+      duty_cmd = out.valid() ? controller.duty(out.u, s) : 0.0;           // never a non-finite duty
       in.duty = core::duty_from_pwm<double>(core::pwm_command(duty_cmd)); // Algorithm 2
       const double theta_deg = x.theta_rad * kDegPerRad;
       if (rmse_n < rmse_cap) {

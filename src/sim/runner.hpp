@@ -10,8 +10,8 @@
 
 namespace amlfc::sim {
 
-enum class ControllerKind { amlfc, fuzzy, pid, pid_tuned };
-/// "amlfc", "fuzzy", "pid" or "pid-tuned"; throws io::InputError naming the choices.
+enum class ControllerKind { amlfc, fuzzy, pid, pid_tuned, afsmc, lqr };
+/// "amlfc", "fuzzy", "pid", "pid-tuned", "afsmc" or "lqr"; throws io::InputError naming the choices.
 ControllerKind parse_controller(const std::string& name);
 const char* to_string(ControllerKind k);
 

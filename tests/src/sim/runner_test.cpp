@@ -14,7 +14,8 @@ namespace {
 TEST(Runner, TheFiveScenariosRunWithoutFallingWithEveryController) {
   for (const auto& name : list_scenarios()) {
     const auto s = load_scenario(name);
-    for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy, ControllerKind::pid}) {
+    for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy, ControllerKind::pid,
+                      ControllerKind::pid_tuned, ControllerKind::afsmc, ControllerKind::lqr}) {
       const auto r = run(s, kind, false);
       EXPECT_FALSE(r.metrics.fell) << name << " " << to_string(kind);
       EXPECT_TRUE(std::isfinite(r.metrics.rmse_deg)) << name;
@@ -187,7 +188,8 @@ TEST(Runner, RiderMassChangeChangesTheDynamics) {
 }
 
 TEST(Runner, ControllerNamesRoundTrip) {
-  for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy, ControllerKind::pid})
+  for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy, ControllerKind::pid,
+                    ControllerKind::pid_tuned, ControllerKind::afsmc, ControllerKind::lqr})
     EXPECT_EQ(parse_controller(to_string(kind)), kind);
   EXPECT_THROW(parse_controller("lqr-ish"), io::InputError);
 }
