@@ -1,6 +1,8 @@
 // amlfc run and amlfc demo through the binary.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "app/cli_support.hpp"
@@ -82,6 +84,31 @@ TEST_F(Cli, CompareWritesOneCsvPerRunAndPrintsJson) {
   for (const char* f : {"balance_amlfc.csv", "balance_pid.csv", "robustness_amlfc.csv", "robustness_pid.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   EXPECT_EQ(run("compare --controllers amlfc,nobody").code, 2);
+}
+
+} // namespace
+
+namespace {
+
+TEST_F(Cli, DesignLqrPrintsAStableDesign) {
+  const auto r = run("design lqr --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["k"].size(), 4u);
+  for (const auto& pole : j["closed_loop_poles"])
+    EXPECT_LT(std::hypot(pole[0].get<double>(), pole[1].get<double>()), 1.0);
+  const auto text = run("design lqr");
+  EXPECT_EQ(text.code, 0);
+  EXPECT_NE(text.out.find("theta [rad]"), std::string::npos);
+  EXPECT_EQ(run("design lqr --ts 0").code, 2);
+}
+
+TEST_F(Cli, TunePidWritesAnOverlayThatRunAccepts) {
+  const auto f = dir_ / "tuned.toml";
+  const auto r = run("tune pid --scenarios balance --evals 20 --out '" + f.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(f).find("[pid]"), std::string::npos);
+  EXPECT_EQ(run("run --scenario '" + f.string() + "' --controller pid").code, 0);
 }
 
 } // namespace
