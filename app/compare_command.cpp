@@ -29,7 +29,7 @@ std::vector<std::string> split(const std::string& list) {
 
 void add_compare_command(CLI::App& root) {
   struct Opts {
-    std::string scenarios, controllers = "amlfc,fuzzy,pid,afsmc,lqr,pid-tuned", out;
+    std::string scenarios, controllers = "amlfc,fuzzy,pid,afsmc,lqr,pid-tuned", out, sweep;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
@@ -49,7 +49,23 @@ void add_compare_command(CLI::App& root) {
                 "Print {\"scenarios\": {NAME: {CONTROLLER: {metrics}}}} instead of the table");
   cmd->add_option("--out", o->out, "Write each run's CSV into this directory as SCENARIO_CONTROLLER.csv")
       ->type_name("DIR");
+  cmd->add_option(
+         "--sweep", o->sweep,
+         "rider: every controller over rider mass 50-150 kg x COM height -20/0/+20 % on balance and\n"
+         "move_forward (or --scenarios), counting falls and RMSE")
+      ->check(CLI::IsMember({"rider"}))
+      ->type_name("WHAT");
   cmd->callback([o] {
+    if (!o->sweep.empty()) {
+      const auto scen =
+          o->scenarios.empty() ? std::vector<std::string>{"balance", "move_forward"} : split(o->scenarios);
+      std::vector<sim::ControllerKind> ctl;
+      for (const auto& name : split(o->controllers)) ctl.push_back(sim::parse_controller(name));
+      const auto sw = sim::rider_sweep(scen, ctl);
+      std::printf("%s",
+                  o->json ? (sim::rider_sweep_json(sw) + "\n").c_str() : sim::rider_sweep_text(sw).c_str());
+      return;
+    }
     const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split(o->scenarios);
     std::vector<sim::ControllerKind> controllers;
     for (const auto& name : split(o->controllers)) controllers.push_back(sim::parse_controller(name));

@@ -1,26 +1,25 @@
-// amlfc demo: the main job on built-in defaults. Until the paper comparison exists, it runs the
-// five scenarios of SPEC section 7 with AMLFC and, for reference, with the fixed fuzzy controller.
+// amlfc demo: the main job on built-in defaults: the paper comparison, five scenarios x every
+// controller, as `amlfc compare` prints it.
 #include <cstdio>
 
 #include "commands.hpp"
-#include "sim/runner.hpp"
-#include "sim/scenario.hpp"
+#include "sim/compare.hpp"
 
 namespace amlfc::app {
 
 void add_demo_command(CLI::App& root) {
-  auto* cmd =
-      root.add_subcommand("demo", "The main job on built-in defaults: the five paper scenarios, simulated\n"
-                                  "with AMLFC and with the fixed fuzzy controller, one summary line each.");
+  auto* cmd = root.add_subcommand(
+      "demo", "The main job on built-in defaults: the paper comparison (the five scenarios x\n"
+              "amlfc, fuzzy, pid, afsmc, lqr, pid-tuned), as 'amlfc compare' prints it.");
   cmd->callback([] {
-    std::printf("amlfc demo: the five scenarios of the paper (SPEC section 7), 20 s each, 100 kg rider.\n"
-                "RMSE is eq. 23 over N = 4000 samples of the true angle error.\n\n");
-    for (const auto& name : sim::list_scenarios()) {
-      const auto scenario = sim::load_scenario(name);
-      for (auto kind : {sim::ControllerKind::amlfc, sim::ControllerKind::fuzzy})
-        std::printf("%s\n", sim::summary_line(sim::run(scenario, kind, false)).c_str());
-    }
-    std::printf("\nOne run in detail: amlfc run --scenario balance --out balance.csv --json\n");
+    using K = sim::ControllerKind;
+    std::printf("amlfc demo: the paper comparison in simulation, 20 s per run, 100 kg rider, same seeds for "
+                "all.\n\n");
+    const auto c = sim::compare(sim::list_scenarios(),
+                                {K::amlfc, K::fuzzy, K::pid, K::afsmc, K::lqr, K::pid_tuned}, false);
+    std::printf("%s", sim::comparison_text(c).c_str());
+    std::printf("\nOne run in detail: amlfc run --scenario balance --out balance.csv --json\n"
+                "Robustness to the rider: amlfc compare --sweep rider\n");
   });
 }
 

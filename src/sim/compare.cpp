@@ -1,5 +1,6 @@
 #include "sim/compare.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -90,6 +91,86 @@ std::string comparison_json(const Comparison& c) {
       scen[c.scenarios[i]][to_string(c.controllers[j])] = run;
     }
   return nlohmann::json{{"scenarios", scen}}.dump();
+}
+
+RiderSweep rider_sweep(const std::vector<std::string>& scenarios,
+                       const std::vector<ControllerKind>& controllers) {
+  RiderSweep sw{controllers, {}};
+  const double nominal_height_m = WipParams{}.rider_com_height_m;
+  for (const auto& name : scenarios) {
+    const Scenario base = load_scenario(name);
+    for (double mass : {50.0, 75.0, 100.0, 125.0, 150.0})
+      for (double scale : {0.8, 1.0, 1.2}) {
+        Scenario s = base;
+        s.wip.rider_mass_kg = mass;
+        s.wip.rider_com_height_m = nominal_height_m * scale;
+        SweepCell cell{mass, s.wip.rider_com_height_m, name, {}};
+        for (auto k : controllers) cell.metrics.push_back(run(s, k, false).metrics);
+        sw.cells.push_back(std::move(cell));
+      }
+  }
+  return sw;
+}
+
+namespace {
+struct SweepSummary {
+  int falls = 0;
+  double mean_rmse = 0, worst_rmse = 0;
+};
+SweepSummary summarise(const RiderSweep& sw, std::size_t j) {
+  SweepSummary r;
+  int upright = 0;
+  for (const auto& c : sw.cells) {
+    const auto& m = c.metrics[j];
+    if (m.fell) {
+      ++r.falls;
+      continue;
+    }
+    ++upright;
+    r.mean_rmse += m.rmse_deg;
+    r.worst_rmse = std::max(r.worst_rmse, m.rmse_deg);
+  }
+  r.mean_rmse = upright ? r.mean_rmse / upright : std::nan("");
+  return r;
+}
+} // namespace
+
+std::string rider_sweep_text(const RiderSweep& sw) {
+  std::string out = "Rider sweep: mass 50, 75, 100, 125, 150 kg x COM height 0.72, 0.90, 1.08 m, " +
+                    std::to_string(sw.cells.size()) + " runs per controller\n\n";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%-10s %6s %16s %16s\n", "controller", "falls", "mean RMSE [deg]",
+                "worst RMSE [deg]");
+  out += buf;
+  for (std::size_t j = 0; j < sw.controllers.size(); ++j) {
+    const auto r = summarise(sw, j);
+    std::snprintf(buf, sizeof buf, "%-10s %6d %16.4f %16.4f\n", to_string(sw.controllers[j]), r.falls,
+                  r.mean_rmse, r.worst_rmse);
+    out += buf;
+  }
+  return out;
+}
+
+std::string rider_sweep_json(const RiderSweep& sw) {
+  nlohmann::json cells = nlohmann::json::array();
+  for (const auto& c : sw.cells) {
+    nlohmann::json by = nlohmann::json::object();
+    for (std::size_t j = 0; j < sw.controllers.size(); ++j)
+      by[to_string(sw.controllers[j])] = {{"rmse_deg", c.metrics[j].rmse_deg}, {"fell", c.metrics[j].fell}};
+    cells.push_back({{"scenario", c.scenario},
+                     {"rider_mass_kg", c.rider_mass_kg},
+                     {"rider_com_height_m", c.rider_com_height_m},
+                     {"controllers", by}});
+  }
+  nlohmann::json summary = nlohmann::json::object();
+  for (std::size_t j = 0; j < sw.controllers.size(); ++j) {
+    const auto r = summarise(sw, j);
+    summary[to_string(sw.controllers[j])] = {
+        {"falls", r.falls},
+        {"mean_rmse_deg", std::isfinite(r.mean_rmse) ? nlohmann::json(r.mean_rmse) : nlohmann::json(nullptr)},
+        {"worst_rmse_deg", r.worst_rmse}};
+  }
+  return nlohmann::json{{"cells", cells}, {"summary", summary}}.dump();
 }
 
 } // namespace amlfc::sim

@@ -29,4 +29,21 @@ std::string comparison_text(const Comparison& c);
 /// {"scenarios": {NAME: {CONTROLLER: {"rmse_deg": ..., "fell": ..., ...}}}}
 std::string comparison_json(const Comparison& c);
 
+/// The rider robustness sweep: every controller over rider mass 50..150 kg x COM height -20 %, 0,
+/// +20 % on the given scenarios (LQR keeps its nominal design).
+struct SweepCell {
+  double rider_mass_kg, rider_com_height_m;
+  std::string scenario;
+  std::vector<Metrics> metrics; // per controller
+};
+struct RiderSweep {
+  std::vector<ControllerKind> controllers;
+  std::vector<SweepCell> cells;
+};
+RiderSweep rider_sweep(const std::vector<std::string>& scenarios,
+                       const std::vector<ControllerKind>& controllers);
+/// Per controller: falls, mean and worst RMSE over the cells.
+std::string rider_sweep_text(const RiderSweep& s);
+std::string rider_sweep_json(const RiderSweep& s);
+
 } // namespace amlfc::sim

@@ -68,6 +68,7 @@ TEST_F(Cli, DemoSummarisesTheFiveScenarios) {
        {"balance", "nonzero_initial", "move_forward", "parameter_uncertainty", "robustness"})
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   EXPECT_EQ(r.out.find("FELL"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0.5863"), std::string::npos); // the paper's Table 2 beside ours
 }
 
 } // namespace

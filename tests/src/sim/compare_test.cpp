@@ -36,3 +36,22 @@ TEST(Compare, PaperTable2IsThePrintedOne) {
 
 } // namespace
 } // namespace amlfc::sim
+
+namespace amlfc::sim {
+namespace {
+
+TEST(Compare, RiderSweepCoversTheGridAndAmlfcNeverFalls) {
+  const auto sw = rider_sweep({"balance"}, {ControllerKind::amlfc, ControllerKind::lqr});
+  ASSERT_EQ(sw.cells.size(), 15u); // 5 masses x 3 heights
+  EXPECT_EQ(sw.cells.front().rider_mass_kg, 50);
+  EXPECT_NEAR(sw.cells.front().rider_com_height_m, 0.72, 1e-12);
+  EXPECT_NEAR(sw.cells.back().rider_com_height_m, 1.08, 1e-12);
+  for (const auto& c : sw.cells)
+    EXPECT_FALSE(c.metrics[0].fell) << c.rider_mass_kg << " " << c.rider_com_height_m;
+  const auto j = nlohmann::json::parse(rider_sweep_json(sw));
+  EXPECT_EQ(j["summary"]["amlfc"]["falls"], 0);
+  EXPECT_EQ(j["cells"].size(), 15u);
+}
+
+} // namespace
+} // namespace amlfc::sim
