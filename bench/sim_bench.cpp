@@ -29,3 +29,22 @@ BENCHMARK_CAPTURE(BM_closed_loop_20s, move_forward_amlfc, "move_forward", sim::C
 
 } // namespace
 } // namespace amlfc::bench
+
+#include "sim/compare.hpp"
+
+namespace amlfc::bench {
+namespace {
+
+/// The paper comparison: the five scenarios x six controllers, 20 s each (issue target < 1 s).
+void BM_compare_five_by_six(benchmark::State& state) {
+  using K = sim::ControllerKind;
+  const auto scenarios = sim::list_scenarios();
+  for (auto _ : state) {
+    auto c = sim::compare(scenarios, {K::amlfc, K::fuzzy, K::pid, K::afsmc, K::lqr, K::pid_tuned}, false);
+    benchmark::DoNotOptimize(c);
+  }
+}
+BENCHMARK(BM_compare_five_by_six)->Unit(benchmark::kMillisecond);
+
+} // namespace
+} // namespace amlfc::bench
