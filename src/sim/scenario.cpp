@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string_view>
+#include <utility>
 
 #include <toml++/toml.h>
 
@@ -98,6 +100,19 @@ public:
     return b->get();
   }
 
+  /// One of named options, e.g. vehicle.model = "wip"; the message lists them.
+  template <typename E>
+  E choice(const toml::node& n, const std::string& key,
+           std::initializer_list<std::pair<const char*, E>> options, const char* what) const {
+    const std::string v = string(n, key);
+    std::string names;
+    for (const auto& [name, value] : options) {
+      if (v == name) return value;
+      names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    fail(n, key, "'" + v + "' is not " + what + ": use " + names);
+  }
+
   /// A number within [lo, hi] (unit for the message).
   double in_range(const toml::node& n, const std::string& key, double lo, double hi, const char* unit) const {
     const double v = number(n, key);
@@ -186,13 +201,8 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
     if (!r.field<OuterLoop>(kOuterFields, s.outer, section, key, n)) r.unknown(n, section, key);
   } else if (section == "vehicle") {
     if (key == "model") {
-      const std::string m = r.string(n, "vehicle.model");
-      if (m == "wip")
-        s.model = VehicleModel::wip;
-      else if (m == "cartpole")
-        s.model = VehicleModel::cartpole;
-      else
-        r.fail(n, "vehicle.model", "'" + m + "' is not a model: use \"wip\" or \"cartpole\"");
+      s.model = r.choice<VehicleModel>(
+          n, "vehicle.model", {{"wip", VehicleModel::wip}, {"cartpole", VehicleModel::cartpole}}, "a model");
     } else {
       // A key of both models (gravity) sets both.
       const bool w = r.field<WipParams>(wip_fields(), s.wip, section, key, n);
@@ -213,13 +223,9 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
     if (!r.field<Pid>(kPidFields, s.pid, section, key, n)) r.unknown(n, section, key);
   } else if (section == "controller") {
     if (key == "path") {
-      const std::string p = r.string(n, "controller.path");
-      if (p == "grid")
-        s.amlfc.path = core::Path::full_grid;
-      else if (p == "cell")
-        s.amlfc.path = core::Path::active_cell;
-      else
-        r.fail(n, "controller.path", "'" + p + "' is not a path: use \"grid\" or \"cell\"");
+      s.amlfc.path = r.choice<core::Path>(
+          n, "controller.path", {{"grid", core::Path::full_grid}, {"cell", core::Path::active_cell}},
+          "a path");
     } else if (key == "paper_literal") {
       s.amlfc.paper_literal = r.boolean(n, "controller.paper_literal");
     } else if (read_bounds(r, s.amlfc, key, n)) {
@@ -237,17 +243,12 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
   const std::string where = "events[" + std::to_string(index) + "]";
   const toml::node* type = t.get("type");
   if (!type) r.fail(t, where + ".type", "missing: force_pulse, parameter_fault, sensor_fault or rider_mass");
-  const std::string ty = r.string(*type, where + ".type");
-  if (ty == "force_pulse")
-    ev.type = EventType::force_pulse;
-  else if (ty == "parameter_fault")
-    ev.type = EventType::parameter_fault;
-  else if (ty == "sensor_fault")
-    ev.type = EventType::sensor_fault;
-  else if (ty == "rider_mass")
-    ev.type = EventType::rider_mass;
-  else
-    r.fail(*type, where + ".type", "'" + ty + "' is not an event type");
+  ev.type = r.choice<EventType>(*type, where + ".type",
+                                {{"force_pulse", EventType::force_pulse},
+                                 {"parameter_fault", EventType::parameter_fault},
+                                 {"sensor_fault", EventType::sensor_fault},
+                                 {"rider_mass", EventType::rider_mass}},
+                                "an event type");
   for (const auto& [k, n] : t) {
     const std::string key(k.str());
     const std::string name = where + "." + key;
@@ -264,25 +265,15 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
     else if (key == "offset" && ev.type == EventType::sensor_fault)
       ev.offset = in(-1e4, 1e4, "deg or deg/s");
     else if (key == "sensor" && ev.type == EventType::sensor_fault) {
-      const std::string v = r.string(n, name);
-      if (v == "gyro")
-        ev.sensor = SensorId::gyro;
-      else if (v == "inclinometer")
-        ev.sensor = SensorId::inclinometer;
-      else
-        r.fail(n, name, "'" + v + "' is not a sensor: use \"gyro\" or \"inclinometer\"");
+      ev.sensor = r.choice<SensorId>(
+          n, name, {{"gyro", SensorId::gyro}, {"inclinometer", SensorId::inclinometer}}, "a sensor");
     } else if (key == "fault" && ev.type == EventType::sensor_fault) {
-      const std::string v = r.string(n, name);
-      if (v == "stuck")
-        ev.fault = SensorFault::stuck;
-      else if (v == "dropout")
-        ev.fault = SensorFault::dropout;
-      else if (v == "nan")
-        ev.fault = SensorFault::nan;
-      else if (v == "offset")
-        ev.fault = SensorFault::offset;
-      else
-        r.fail(n, name, "'" + v + "' is not a fault: use stuck, dropout, nan or offset");
+      ev.fault = r.choice<SensorFault>(n, name,
+                                       {{"stuck", SensorFault::stuck},
+                                        {"dropout", SensorFault::dropout},
+                                        {"nan", SensorFault::nan},
+                                        {"offset", SensorFault::offset}},
+                                       "a fault");
     } else {
       r.unknown(n, where, key);
     }
