@@ -67,13 +67,15 @@ constexpr Field<Pid> kPidFields[] = {
 /// Reads TOML nodes into the structs; every error names the source, the line and the key.
 class Reader {
 public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+  /// `with_lines` false: the text is a --set value, where a line number would mean nothing.
+  explicit Reader(std::string source, bool with_lines = true)
+      : source_(std::move(source)), with_lines_(with_lines) {}
 
   [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
     fail_at(static_cast<int>(n.source().begin.line), key, what);
   }
   [[noreturn]] void fail_at(int line, const std::string& key, const std::string& what) const {
-    throw io::InputError(source_, line, "'" + key + "': " + what);
+    throw io::InputError(source_, with_lines_ ? line : 0, "'" + key + "': " + what);
   }
 
   double number(const toml::node& n, const std::string& key) const {
@@ -153,6 +155,7 @@ private:
     }
   }
   std::string source_;
+  bool with_lines_;
 };
 
 /// The invariants of AMLFC's sets (core::SetBounds): controller.e_width_min_deg and so on.
@@ -308,11 +311,11 @@ void read_document(const Reader& r, Scenario& s, const toml::table& doc) {
   }
 }
 
-toml::table parse_toml(const std::string& text, const std::string& source) {
+toml::table parse_toml(const std::string& text, const std::string& source, bool with_lines = true) {
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw io::InputError(source, static_cast<int>(e.source().begin.line),
+    throw io::InputError(source, with_lines ? static_cast<int>(e.source().begin.line) : 0,
                          std::string("not valid TOML: ") + std::string(e.description()));
   }
 }
@@ -370,8 +373,8 @@ void apply_override(Scenario& s, const std::string& assignment) {
   const std::string key = assignment.substr(dot + 1, eq - dot - 1);
   const std::string value = assignment.substr(eq + 1);
   // Parse the value as TOML, so that strings need quotes exactly as in a file.
-  const toml::table t = parse_toml("v = " + value, where);
-  const Reader r(where);
+  const toml::table t = parse_toml("v = " + value, where, false);
+  const Reader r(where, false);
   if (section == "events") throw io::InputError(where, 0, "events cannot be set from the command line");
   read_section(r, s, section, key, *t.get("v"));
   validate(s);
