@@ -31,6 +31,20 @@ WipParams input_off(WipParams p) {
   return p;
 }
 
+/// Kinetic and potential energy of body and rider, each a rigid body on the pitching frame with
+/// its COM at (y + l sin theta, l cos theta); potential relative to the axle.
+double pendulum_energy_j(const PlantState& x, const WipParams& p, double gravity_mps2) {
+  const double v = x.v_mps, w = x.omega_rps;
+  auto part = [&](double m, double l, double inertia) {
+    const double vy = v + l * std::cos(x.theta_rad) * w;
+    const double vz = -l * std::sin(x.theta_rad) * w;
+    return 0.5 * m * (vy * vy + vz * vz) + 0.5 * inertia * w * w +
+           m * gravity_mps2 * l * std::cos(x.theta_rad);
+  };
+  return part(p.body_mass_kg, p.body_com_m, p.body_inertia_kgm2) +
+         part(p.rider_mass_kg, p.rider_com_height_m, p.rider_inertia_kgm2);
+}
+
 /// Total mechanical energy summed over the parts, each from its own velocity: wheel translation
 /// and rotation, rotor (J_r on the wheel-body rate, as SPEC's mass matrix has it), body and rider
 /// as separate rigid bodies on the pitching frame. Potential energy relative to the axle.
@@ -42,30 +56,13 @@ double wip_energy_j(const PlantState& x, const WipParams& p) {
   const double omega_rel = v / r - w;
   double e = 0.5 * p.wheel_mass_kg * v * v + 0.5 * p.wheel_inertia_kgm2 * (v / r) * (v / r) +
              0.5 * jr * omega_rel * omega_rel;
-  auto part = [&](double m, double l, double inertia) {
-    const double vy = v + l * std::cos(x.theta_rad) * w; // COM at (y + l sin, l cos)
-    const double vz = -l * std::sin(x.theta_rad) * w;
-    return 0.5 * m * (vy * vy + vz * vz) + 0.5 * inertia * w * w +
-           m * p.gravity_mps2 * l * std::cos(x.theta_rad);
-  };
-  e += part(p.body_mass_kg, p.body_com_m, p.body_inertia_kgm2);
-  e += part(p.rider_mass_kg, p.rider_com_height_m, p.rider_inertia_kgm2);
-  return e;
+  return e + pendulum_energy_j(x, p, p.gravity_mps2);
 }
 
 double cartpole_energy_j(const PlantState& x, const CartPoleParams& cp, const WipParams& p) {
   const double v = x.v_mps;
-  const double w = x.omega_rps;
   double e = 0.5 * cp.base_mass_kg * v * v;
-  auto part = [&](double m, double l, double inertia) {
-    const double vy = v + l * std::cos(x.theta_rad) * w;
-    const double vz = -l * std::sin(x.theta_rad) * w;
-    return 0.5 * m * (vy * vy + vz * vz) + 0.5 * inertia * w * w +
-           m * cp.gravity_mps2 * l * std::cos(x.theta_rad);
-  };
-  e += part(p.body_mass_kg, p.body_com_m, p.body_inertia_kgm2);
-  e += part(p.rider_mass_kg, p.rider_com_height_m, p.rider_inertia_kgm2);
-  return e;
+  return e + pendulum_energy_j(x, p, cp.gravity_mps2);
 }
 
 /// The SPEC's WIP mass-matrix entries at theta, from the raw parameters.
