@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace amlfc::sim {
 namespace {
 
@@ -51,6 +53,27 @@ TEST(Compare, RiderSweepCoversTheGridAndAmlfcNeverFalls) {
   const auto j = nlohmann::json::parse(rider_sweep_json(sw));
   EXPECT_EQ(j["summary"]["amlfc"]["falls"], 0);
   EXPECT_EQ(j["cells"].size(), 15u);
+}
+
+} // namespace
+} // namespace amlfc::sim
+
+namespace amlfc::sim {
+namespace {
+
+TEST(Compare, NoControllerEverCommandsANonFiniteDutyInAnyScenario) {
+  using K = ControllerKind;
+  const auto c =
+      compare(list_scenarios(), {K::amlfc, K::fuzzy, K::pid, K::afsmc, K::lqr, K::pid_tuned}, true);
+  for (const auto& row : c.runs)
+    for (const auto& r : row) {
+      EXPECT_EQ(r.metrics.invalid_outputs, 0) << r.scenario << " " << r.controller;
+      for (const auto& s : r.samples) {
+        ASSERT_TRUE(std::isfinite(s.u) && std::isfinite(s.duty_cmd) && std::isfinite(s.duty))
+            << r.scenario << " " << r.controller << " t " << s.t_s;
+        ASSERT_LE(std::abs(s.duty), 1.0);
+      }
+    }
 }
 
 } // namespace
