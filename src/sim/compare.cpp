@@ -72,7 +72,7 @@ std::string comparison_text(const Comparison& c) {
   for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
     for (std::size_t j = 0; j < c.controllers.size(); ++j) {
       const auto& m = c.runs[i][j].metrics;
-      line("%-22s %-6s %-4s %7s %7.2f %+8.3f %6.3f %6.2f\n", j == 0 ? c.scenarios[i].c_str() : "",
+      line("%-22s %-9s %-4s %7s %7.2f %+8.3f %6.3f %6.2f\n", j == 0 ? c.scenarios[i].c_str() : "",
            to_string(c.controllers[j]), m.fell ? "FELL" : "no",
            std::isfinite(m.settling_s) ? std::to_string(m.settling_s).substr(0, 6).c_str() : "-",
            m.peak_theta_deg, m.final_y_error_m, m.rms_duty, m.saturated_s);

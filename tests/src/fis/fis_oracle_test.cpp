@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "fis/fis.hpp"
+#include "io/io.hpp"
 
 namespace amlfc::fis {
 namespace {
@@ -318,13 +319,6 @@ void expect_same(const FisModel& a, const FisModel& b) {
   }
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // --- tests -------------------------------------------------------------------------------------
 
 class Oracle : public ::testing::Test {
@@ -487,7 +481,7 @@ TEST_F(Oracle, HandWrittenFilesMatchFuzzylite) {
     const FisModel m = read_fis(path);
     // fuzzylite reads the file itself, except tolerant.fis whose blanks ("[ Input1 ]") it refuses:
     // it gets our rewrite of that one.
-    const std::string text = std::string(name) == "tolerant.fis" ? write_fis(m) : slurp(path);
+    const std::string text = std::string(name) == "tolerant.fis" ? write_fis(m) : io::read_text(path);
     auto engine = fuzzylite_from_fis(text);
     const Stats st = compare(m, *engine, test_points(m, rng));
     EXPECT_EQ(st.skipped, 0);
