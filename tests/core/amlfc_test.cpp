@@ -106,6 +106,10 @@ TEST(Amlfc, AnUpdateMovesUTowardReducingTheError) {
   // Descent: with dU/ds . delta s = beta p_e ||Q||^2, U at the same input rises when p_e > 0.
   auto p = default_amlfc_params<double>();
   p.eta_m = p.eta_v = 0.05; // small steps: the first-order prediction holds
+  // Floors below the initial widths: the default floors sit at them, so every narrowing step
+  // would be projected and the test would see only the widening ones.
+  p.e_bounds.width_min = 0.25;
+  p.de_bounds.width_min = 1;
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> e(-4.5, 4.5), de(-18, 18);
   int checked = 0;
