@@ -31,6 +31,7 @@ void add_compare_command(CLI::App& root) {
   struct Opts {
     std::string scenarios, controllers = "amlfc,fuzzy,pid,afsmc,lqr,pid-tuned", out, sweep;
     bool json = false;
+    int seeds = 1;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand(
@@ -47,6 +48,12 @@ void add_compare_command(CLI::App& root) {
       ->capture_default_str();
   cmd->add_flag("--json", o->json,
                 "Print {\"scenarios\": {NAME: {CONTROLLER: {metrics}}}} instead of the table");
+  cmd->add_option("--seeds", o->seeds,
+                  "Runs per cell: the scenario's seed and the next N-1; the table shows means and the "
+                  "spread")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str()
+      ->type_name("N");
   cmd->add_option("--out", o->out, "Write each run's CSV into this directory as SCENARIO_CONTROLLER.csv")
       ->type_name("DIR");
   cmd->add_option(
@@ -71,7 +78,7 @@ void add_compare_command(CLI::App& root) {
     for (const auto& name : split(o->controllers)) controllers.push_back(sim::parse_controller(name));
     if (scenarios.empty() || controllers.empty())
       throw io::InputError("amlfc compare", 0, "give at least one scenario and one controller");
-    const auto result = sim::compare(scenarios, controllers, !o->out.empty());
+    const auto result = sim::compare(scenarios, controllers, !o->out.empty(), o->seeds);
     if (!o->out.empty()) {
       std::error_code ec;
       std::filesystem::create_directories(o->out, ec);

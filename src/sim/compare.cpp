@@ -8,13 +8,45 @@
 
 namespace amlfc::sim {
 
+Metrics mean_metrics(const std::vector<Metrics>& runs) {
+  Metrics m;
+  if (runs.empty()) return m;
+  for (const auto& r : runs) {
+    m.rmse_deg += r.rmse_deg;
+    m.fell = m.fell || r.fell;
+    m.settling_s += r.settling_s; // NaN if any run fell: no settling time to average
+    m.peak_theta_deg += r.peak_theta_deg;
+    m.final_y_error_m += r.final_y_error_m;
+    m.rms_duty += r.rms_duty;
+    m.saturated_s += r.saturated_s;
+    m.invalid_outputs += r.invalid_outputs;
+    m.simulated_s += r.simulated_s;
+  }
+  const double n = static_cast<double>(runs.size());
+  for (double* v : {&m.rmse_deg, &m.settling_s, &m.peak_theta_deg, &m.final_y_error_m, &m.rms_duty,
+                    &m.saturated_s, &m.simulated_s})
+    *v /= n;
+  return m;
+}
+
 Comparison compare(const std::vector<std::string>& scenarios, const std::vector<ControllerKind>& controllers,
-                   bool record) {
-  Comparison c{scenarios, controllers, {}};
+                   bool record, int seeds) {
+  Comparison c{scenarios, controllers, {}, std::max(1, seeds), {}, {}};
   for (const auto& name : scenarios) {
     const Scenario s = load_scenario(name); // the same seed, sensors, drive and outer loop for all
     auto& row = c.runs.emplace_back();
-    for (auto kind : controllers) row.push_back(run(s, kind, record));
+    auto& seed_row = c.per_seed.emplace_back();
+    auto& mean_row = c.mean.emplace_back();
+    for (auto kind : controllers) {
+      row.push_back(run(s, kind, record));
+      auto& runs = seed_row.emplace_back(1, row.back().metrics);
+      for (int k = 1; k < c.seeds; ++k) {
+        Scenario other = s;
+        other.seed = s.seed + static_cast<std::uint64_t>(k);
+        runs.push_back(run(other, kind, false).metrics);
+      }
+      mean_row.push_back(mean_metrics(runs));
+    }
   }
   return c;
 }
@@ -51,14 +83,17 @@ std::string comparison_text(const Comparison& c) {
     std::snprintf(buf, sizeof buf, fmt, args...);
     out += buf;
   };
-  line("RMSE [deg] of the angle error, eq. 23, N = 4000 (20 s at 200 Hz); paper: Table 2, experiments\n\n");
+  line("RMSE [deg] of the angle error, eq. 23, N = 4000 (20 s at 200 Hz); paper: Table 2, experiments\n");
+  if (c.seeds > 1)
+    line("ours: mean over %d seeds per cell (the scenario's seed and the next ones)\n", c.seeds);
+  out += "\n";
   line("%-22s", "scenario");
   for (auto k : c.controllers) line(" %9s %7s", to_string(k), "paper");
   out += "\n";
   for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
     line("%-22s", c.scenarios[i].c_str());
     for (std::size_t j = 0; j < c.controllers.size(); ++j) {
-      const auto& m = c.runs[i][j].metrics;
+      const auto& m = c.mean[i][j];
       const auto paper = paper_rmse_deg(c.scenarios[i], c.controllers[j]);
       line(" %9.4f", m.rmse_deg);
       if (paper)
@@ -68,10 +103,29 @@ std::string comparison_text(const Comparison& c) {
     }
     out += "\n";
   }
-  out += "\nfell / settling [s] / peak |theta| [deg] / final y error [m] / RMS duty [-] / saturated [s]\n\n";
+  if (c.seeds > 1) {
+    line("\nspread over the seeds: RMSE sd / min / max [deg], falls\n\n");
+    for (std::size_t i = 0; i < c.scenarios.size(); ++i)
+      for (std::size_t j = 0; j < c.controllers.size(); ++j) {
+        const auto& runs = c.per_seed[i][j];
+        double lo = runs[0].rmse_deg, hi = lo, ss = 0;
+        int falls = 0;
+        for (const auto& r : runs) {
+          lo = std::min(lo, r.rmse_deg);
+          hi = std::max(hi, r.rmse_deg);
+          ss += (r.rmse_deg - c.mean[i][j].rmse_deg) * (r.rmse_deg - c.mean[i][j].rmse_deg);
+          falls += r.fell;
+        }
+        line("%-22s %-9s %7.4f %7.4f %7.4f %3d/%d\n", j == 0 ? c.scenarios[i].c_str() : "",
+             to_string(c.controllers[j]), std::sqrt(ss / static_cast<double>(runs.size() - 1)), lo, hi, falls,
+             c.seeds);
+      }
+  }
+  out += c.seeds > 1 ? "\nmeans over the seeds; fell: in any of them\n" : "\n";
+  out += "fell / settling [s] / peak |theta| [deg] / final y error [m] / RMS duty [-] / saturated [s]\n\n";
   for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
     for (std::size_t j = 0; j < c.controllers.size(); ++j) {
-      const auto& m = c.runs[i][j].metrics;
+      const auto& m = c.mean[i][j];
       line("%-22s %-9s %-4s %7s %7.2f %+8.3f %6.3f %6.2f\n", j == 0 ? c.scenarios[i].c_str() : "",
            to_string(c.controllers[j]), m.fell ? "FELL" : "no",
            std::isfinite(m.settling_s) ? std::to_string(m.settling_s).substr(0, 6).c_str() : "-",
@@ -85,12 +139,22 @@ std::string comparison_json(const Comparison& c) {
   nlohmann::json scen = nlohmann::json::object();
   for (std::size_t i = 0; i < c.scenarios.size(); ++i)
     for (std::size_t j = 0; j < c.controllers.size(); ++j) {
-      auto run = nlohmann::json::parse(to_json(c.runs[i][j]));
+      RunResult mean{c.scenarios[i], to_string(c.controllers[j]), c.mean[i][j], {}};
+      auto run = nlohmann::json::parse(to_json(mean));
       run.erase("scenario");
       run.erase("controller");
+      if (c.seeds > 1) {
+        nlohmann::json rmse = nlohmann::json::array();
+        int falls = 0;
+        for (const auto& r : c.per_seed[i][j]) {
+          rmse.push_back(r.rmse_deg);
+          falls += r.fell;
+        }
+        run["seeds"] = {{"n", c.seeds}, {"rmse_deg", rmse}, {"falls", falls}};
+      }
       scen[c.scenarios[i]][to_string(c.controllers[j])] = run;
     }
-  return nlohmann::json{{"scenarios", scen}}.dump();
+  return nlohmann::json{{"scenarios", scen}, {"seeds", c.seeds}}.dump();
 }
 
 RiderSweep rider_sweep(const std::vector<std::string>& scenarios,

@@ -13,12 +13,19 @@ namespace amlfc::sim {
 struct Comparison {
   std::vector<std::string> scenarios;
   std::vector<ControllerKind> controllers;
-  std::vector<std::vector<RunResult>> runs; // [scenario][controller]
+  std::vector<std::vector<RunResult>> runs; // [scenario][controller], the scenario's own seed
+  int seeds = 1;                            // runs per cell: the scenario's seed and the next ones
+  std::vector<std::vector<std::vector<Metrics>>> per_seed; // [scenario][controller][seed]
+  std::vector<std::vector<Metrics>> mean;                  // [scenario][controller], over the seeds
 };
 
-/// Runs them all; `record` keeps each run's samples (for --out).
+/// Runs them all; `record` keeps the samples of each cell's first run (for --out). With seeds > 1,
+/// each cell also runs seeds seed+1 .. seed+seeds-1 and the tables show means over them.
 Comparison compare(const std::vector<std::string>& scenarios, const std::vector<ControllerKind>& controllers,
-                   bool record);
+                   bool record, int seeds = 1);
+
+/// The mean of every metric over runs; fell and invalid_outputs: any / the sum.
+Metrics mean_metrics(const std::vector<Metrics>& runs);
 
 /// The paper's Table 2 value for a scenario and controller, if it has one.
 std::optional<double> paper_rmse_deg(const std::string& scenario, ControllerKind controller);

@@ -78,3 +78,30 @@ TEST(Compare, NoControllerEverCommandsANonFiniteDutyInAnyScenario) {
 
 } // namespace
 } // namespace amlfc::sim
+
+namespace amlfc::sim {
+namespace {
+
+TEST(Compare, SeveralSeedsAverageTheRunsOfTheScenarioSeedAndTheNextOnes) {
+  const auto c = compare({"balance"}, {ControllerKind::fuzzy}, false, 3);
+  ASSERT_EQ(c.per_seed[0][0].size(), 3u);
+  Scenario s = load_scenario("balance");
+  double sum = 0;
+  for (int k = 0; k < 3; ++k) {
+    Scenario other = s;
+    other.seed = s.seed + static_cast<std::uint64_t>(k);
+    const double r = run(other, ControllerKind::fuzzy, false).metrics.rmse_deg;
+    EXPECT_EQ(c.per_seed[0][0][static_cast<std::size_t>(k)].rmse_deg, r);
+    sum += r;
+  }
+  EXPECT_NEAR(c.mean[0][0].rmse_deg, sum / 3, 1e-15);
+  EXPECT_EQ(c.runs[0][0].metrics.rmse_deg, c.per_seed[0][0][0].rmse_deg); // --out writes the first
+  const auto j = nlohmann::json::parse(comparison_json(c));
+  EXPECT_EQ(j["seeds"], 3);
+  EXPECT_EQ(j["scenarios"]["balance"]["fuzzy"]["seeds"]["rmse_deg"].size(), 3u);
+  EXPECT_NEAR(j["scenarios"]["balance"]["fuzzy"]["rmse_deg"].get<double>(), sum / 3, 1e-15);
+  EXPECT_NE(comparison_text(c).find("mean over 3 seeds"), std::string::npos);
+}
+
+} // namespace
+} // namespace amlfc::sim
