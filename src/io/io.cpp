@@ -104,7 +104,7 @@ std::vector<std::vector<double>> read_numeric_csv(const std::string& path, std::
     if (fields.size() != columns)
       throw InputError(path, line_no,
                        "expected " + std::to_string(columns) + " comma-separated numbers, found " +
-                           std::to_string(fields.size()) + " fields");
+                           std::to_string(fields.size()) + (fields.size() == 1 ? " field" : " fields"));
     if (!numeric) {
       for (const auto& f : fields) {
         double v = 0;

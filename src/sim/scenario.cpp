@@ -64,6 +64,9 @@ constexpr Field<Pid> kPidFields[] = {
     {"i_limit", &Pid::i_limit, 0, 1e4, "deg s", "bound on the integral"},
 };
 
+constexpr const char* kUnknownSection = "unknown section: use scenario, initial, target, outer, vehicle, "
+                                        "drive, rider, sensors, controller, pid or [[events]]";
+
 /// Reads TOML nodes into the structs; every error names the source, the line and the key.
 class Reader {
 public:
@@ -236,7 +239,7 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
       r.unknown(n, section, key);
     }
   } else {
-    r.unknown(n, "", section);
+    r.fail(n, section, kUnknownSection);
   }
 }
 
@@ -301,13 +304,13 @@ void read_document(const Reader& r, Scenario& s, const toml::table& doc) {
                                             "drive",    "rider",   "sensors", "controller", "pid"};
     if (std::find_if(std::begin(kSections), std::end(kSections),
                      [&](const char* k) { return section == k; }) == std::end(kSections))
-      r.fail_at(static_cast<int>(k.source().begin.line), section,
-                "unknown section: use scenario, initial, target, outer, vehicle, drive, rider, sensors, "
-                "controller, pid "
-                "or [[events]]");
+      r.fail_at(static_cast<int>(k.source().begin.line), section, kUnknownSection);
     const auto* table = n.as_table();
     if (!table) r.fail(n, section, "expected a table ([" + section + "])");
-    for (const auto& [key, value] : *table) read_section(r, s, section, std::string(key.str()), value);
+    for (const auto& [key, value] : *table) {
+      s.lines[section + "." + std::string(key.str())] = static_cast<int>(value.source().begin.line);
+      read_section(r, s, section, std::string(key.str()), value);
+    }
   }
 }
 
@@ -380,20 +383,72 @@ void apply_override(Scenario& s, const std::string& assignment) {
   validate(s);
 }
 
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// The first reason core::valid_params would refuse the [controller] section, naming its key:
+/// the bounds must be feasible and the initial sets (SPEC section 3) must satisfy them.
+void check_amlfc(const Scenario& s) {
+  const auto& p = s.amlfc;
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw io::InputError(s.source, s.line_of("controller." + key), "'controller." + key + "': " + what);
+  };
+  if (p.beta_max < p.beta_init)
+    fail("beta_max", number(p.beta_max) + " is below controller.beta_init " + number(p.beta_init));
+  auto bank = [&](const auto& g, const core::SetBounds<double>& b, const std::string& prefix,
+                  const std::string& unit, const char* input) {
+    const std::size_t n = std::size(g.mean);
+    if (b.width_max < b.width_min)
+      fail(prefix + "width_max_" + unit, number(b.width_max) + " is below controller." + prefix +
+                                             "width_min_" + unit + " " + number(b.width_min));
+    if (b.mean_hi - b.mean_lo < static_cast<double>(n - 1) * b.min_gap)
+      fail(prefix + "min_gap_" + unit, std::to_string(n - 1) + " gaps of " + number(b.min_gap) +
+                                           " do not fit between the outer means' bounds " +
+                                           number(b.mean_lo) + " and " + number(b.mean_hi));
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::string set = std::string(input) + " set " + std::to_string(k);
+      if (g.width[k] < b.width_min)
+        fail(prefix + "width_min_" + unit, number(b.width_min) + " is above the initial width " +
+                                               number(g.width[k]) + " of " + set +
+                                               ": the initial sets must satisfy the bounds");
+      if (g.width[k] > b.width_max)
+        fail(prefix + "width_max_" + unit,
+             number(b.width_max) + " is below the initial width " + number(g.width[k]) + " of " + set);
+      if (k > 0 && g.mean[k] - g.mean[k - 1] < b.min_gap)
+        fail(prefix + "min_gap_" + unit, number(b.min_gap) + " is above the initial spacing " +
+                                             number(g.mean[k] - g.mean[k - 1]) + " of " + input + "'s sets");
+    }
+  };
+  bank(p.initial.e, p.e_bounds, "e_", "deg", "E");
+  bank(p.initial.de, p.de_bounds, "de_", "dps", "DE");
+  if (!core::valid_params(p)) fail("", "the AMLFC parameters are inconsistent"); // a check missed above
+}
+
+} // namespace
+
 void validate(const Scenario& s) {
   const auto& run = s.run;
   const double ratio = run.control_period_s / run.plant_dt_s;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1)
-    throw io::InputError(s.source, 0,
-                         "scenario.control_period_s must be a whole multiple of scenario.plant_dt_s");
+    throw io::InputError(s.source,
+                         s.line_of("scenario.control_period_s") ? s.line_of("scenario.control_period_s")
+                                                                : s.line_of("scenario.plant_dt_s"),
+                         "scenario.control_period_s (" + number(run.control_period_s) +
+                             " s) must be a whole multiple of scenario.plant_dt_s (" +
+                             number(run.plant_dt_s) + " s)");
   if (std::abs(s.sensors.sample_hz * run.plant_dt_s - 1) > 1e-9)
     throw io::InputError(
-        s.source, 0,
+        s.source,
+        s.line_of("sensors.sample_hz") ? s.line_of("sensors.sample_hz") : s.line_of("scenario.plant_dt_s"),
         "sensors.sample_hz must equal 1 / scenario.plant_dt_s (the sensors sample every plant step)");
   const char* why = nullptr;
   if (!valid(s.sensors, &why)) throw io::InputError(s.source, 0, std::string("sensors: ") + why);
-  if (!core::valid_params(s.amlfc))
-    throw io::InputError(s.source, 0, "controller: the AMLFC parameters are inconsistent");
+  check_amlfc(s);
   for (const auto& e : s.events)
     if (e.type == EventType::force_pulse && e.duration_s <= 0)
       throw io::InputError(s.source, e.line, "a force_pulse needs duration_s > 0");

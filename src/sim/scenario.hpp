@@ -3,6 +3,7 @@
 /// 6, 7). Loaded from TOML: every key optional; an unknown key, a wrong type or a value out of its
 /// range is an io::InputError naming the file, the line and the key.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,13 @@ struct Scenario {
   core::AmlfcParams<double> amlfc = core::default_amlfc_params<double>(); // [controller]
   core::PidParams<double> pid;                                            // [pid]: the paper's gains
   std::vector<Event> events;
+  std::map<std::string, int> lines; // "section.key" -> its line in the source, for later checks
+
+  /// The line of "section.key" in the source, 0 if it was not there (a default or a --set).
+  int line_of(const std::string& key) const {
+    const auto it = lines.find(key);
+    return it == lines.end() ? 0 : it->second;
+  }
 };
 
 /// Parses TOML text; `source` names it in errors. Throws io::InputError.
