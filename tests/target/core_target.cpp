@@ -1,6 +1,7 @@
 // Instantiates the float controllers with the Cortex-M4F flags (see tests/CMakeLists.txt): the
 // core must compile freestanding, without exceptions, RTTI or double promotion.
 #include "amlfc/core/amlfc.hpp"
+#include "amlfc/core/supervisor.hpp"
 
 using namespace amlfc::core;
 
@@ -9,6 +10,8 @@ const AmlfcParams<float> kAmlfc = default_amlfc_params<float>();
 const FuzzyParams<float> kFuzzy = default_fuzzy_params<float>();
 AmlfcState<float> g_state = initial_state(kAmlfc);
 FuzzyState g_fuzzy;
+const SupervisorParams<float> kSupervisor{};
+SupervisorState<float> g_supervisor{};
 } // namespace
 
 extern "C" float amlfc_step(float e_deg, float de_dps) { return step(kAmlfc, g_state, e_deg, de_dps).u; }
@@ -20,4 +23,18 @@ extern "C" float literal_step(float e_deg, float de_dps) {
     return q;
   }();
   return step(p, g_state, e_deg, de_dps).u;
+}
+extern "C" float supervisor_step(float dt_s, float theta_deg, float rate_dps, bool rider, float duty,
+                                 float* offset_deg) {
+  SupervisorInput<float> in;
+  in.enable = true;
+  in.dt_s = dt_s;
+  in.theta_deg = theta_deg;
+  in.rate_dps = rate_dps;
+  in.rider_present = rider;
+  in.duty = duty;
+  in.duty_valid = true;
+  const auto out = step(kSupervisor, g_supervisor, in);
+  *offset_deg = out.theta_ref_offset_deg;
+  return out.duty;
 }
