@@ -198,6 +198,13 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
   std::vector<bool> fired(s.events.size(), false);
   std::vector<double> stuck(s.events.size(), std::numeric_limits<double>::quiet_NaN());
   double ref_prev = 0, ref_rate_prev = 0, duty_cmd = 0, sum_e2 = 0, sum_d2 = 0, last_outside = 0;
+  // Every controller runs behind the safety supervisor (SPEC section 8). A scenario starts mid-ride
+  // (RUNNING, soft start done) unless initial.engaged = false: then the rider must engage it.
+  core::SupervisorState<double> sup =
+      s.initial.engaged ? core::running_state(s.supervisor) : core::SupervisorState<double>{};
+  double pushback_deg = 0; // the supervisor's offset, added to theta_ref from the next step on
+  bool rider_present = true;
+  bool was_running = sup.state == core::SafetyState::running;
   long control_samples = 0, rmse_n = 0, saturated_steps = 0;
   const long rmse_cap = std::lround(s.run.rmse_samples);
   if (record_samples) res.samples.reserve(static_cast<std::size_t>(steps / per_control + 1));
@@ -208,6 +215,11 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
       if (fired[i] || t < e.t_s) continue;
       if (e.type == EventType::parameter_fault) controller.parameter_fault();
       if (e.type == EventType::rider_mass) wip.rider_mass_kg = e.rider_mass_kg;
+      if (e.type == EventType::rider_off) { // the footpad opens and the rider's mass leaves
+        wip.rider_mass_kg = e.rider_mass_kg;
+        rider_present = false;
+      }
+      if (e.type == EventType::current_limit) wip.current_limit_a = e.current_limit_a;
       fired[i] = true;
     }
     if (k % per_control == 0) {
@@ -218,7 +230,8 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
       const double y_target = s.outer.y_m * (s.outer.ramp_s > 0 ? std::min(1.0, t / s.outer.ramp_s) : 1.0);
       const double ref_raw =
           std::clamp(s.outer.k_y_deg_per_m * (y_target - x.y_m) - s.outer.k_v_deg_per_mps * x.v_mps,
-                     -s.outer.theta_ref_max_deg, s.outer.theta_ref_max_deg);
+                     -s.outer.theta_ref_max_deg, s.outer.theta_ref_max_deg) +
+          pushback_deg;
       // Low-pass (exact first order), so that the outer loop stays slower than the inner one.
       const double alpha = s.outer.ref_filter_s > 0 ? -std::expm1(-ts / s.outer.ref_filter_s) : 1.0;
       const double ref = control_samples == 0 ? ref_raw * alpha : ref_prev + alpha * (ref_raw - ref_prev);
@@ -231,7 +244,30 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
       const auto out = controller.step(
           {e, de, reading.theta_deg, reading.rate_dps, ref_accel, x.y_m - y_target, x.v_mps}, row);
       if (!out.valid()) ++m.invalid_outputs;
-      duty_cmd = out.valid() ? controller.duty(out.u, s) : 0.0;           // never a non-finite duty
+      core::SupervisorInput<double> sin;
+      sin.enable = true;
+      sin.dt_s = ts;
+      sin.theta_deg = reading.theta_deg;
+      sin.rate_dps = reading.rate_dps;
+      sin.tilt_counts = raw.tilt_counts;
+      sin.gyro_counts = raw.gyro_counts;
+      sin.rider_present = rider_present;
+      sin.duty_valid = out.valid();
+      sin.duty = out.valid() ? controller.duty(out.u, s) : 0.0;
+      const auto so = core::step(s.supervisor, sup, sin);
+      duty_cmd = so.duty; // 0 unless RUNNING, and never a non-finite duty
+      pushback_deg = so.theta_ref_offset_deg;
+      if (m.fault == core::Fault::none &&
+          (so.fault != core::Fault::none || so.blocked != core::Fault::none)) {
+        m.fault = so.fault != core::Fault::none ? so.fault : so.blocked;
+        m.fault_t_s = t;
+      }
+      if (was_running && so.state != core::SafetyState::running && std::isnan(m.motor_off_t_s))
+        m.motor_off_t_s = t;
+      if (!was_running && so.state != core::SafetyState::running && std::isnan(m.motor_off_t_s))
+        m.motor_off_t_s = 0; // it never ran
+      was_running = so.state == core::SafetyState::running;
+      m.final_state = so.state;
       in.duty = core::duty_from_pwm<double>(core::pwm_command(duty_cmd)); // Algorithm 2
       const double theta_deg = x.theta_rad * kDegPerRad;
       if (rmse_n < rmse_cap) {
@@ -260,6 +296,9 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
         row.tilt_counts = raw.tilt_counts;
         row.gyro_counts = raw.gyro_counts;
         row.valid = out.valid();
+        row.sup_state = static_cast<int>(so.state);
+        row.sup_fault = static_cast<int>(so.fault != core::Fault::none ? so.fault : so.blocked);
+        row.ref_offset_deg = so.theta_ref_offset_deg;
         res.samples.push_back(row);
       }
     }
@@ -296,7 +335,7 @@ std::string to_csv(const RunResult& r) {
   for (const char* g : {"e_mean", "e_width", "de_mean", "de_width"})
     for (int k = 0; k < 5; ++k)
       out += "," + std::string(g) + "_" + std::to_string(k) + (g[0] == 'e' ? "_deg" : "_dps");
-  out += ",beta_m,beta_v,p_e_deg\n";
+  out += ",beta_m,beta_v,p_e_deg,sup_state,sup_fault,ref_offset_deg\n";
   char buf[64];
   auto num = [&](double v) {
     std::snprintf(buf, sizeof buf, "%.10g,", v);
@@ -315,6 +354,8 @@ std::string to_csv(const RunResult& r) {
     num(s.beta_m);
     num(s.beta_v);
     num(s.p_e);
+    out += std::to_string(s.sup_state) + "," + std::to_string(s.sup_fault) + ",";
+    num(s.ref_offset_deg);
     out.back() = '\n';
   }
   return out;
@@ -335,6 +376,10 @@ std::string to_json(const RunResult& r) {
                       {"rms_duty", finite_or_null(m.rms_duty)},
                       {"saturated_s", finite_or_null(m.saturated_s)},
                       {"invalid_outputs", m.invalid_outputs},
+                      {"fault", core::to_string(m.fault)},
+                      {"fault_t_s", finite_or_null(m.fault_t_s)},
+                      {"motor_off_t_s", finite_or_null(m.motor_off_t_s)},
+                      {"final_state", core::to_string(m.final_state)},
                       {"simulated_s", m.simulated_s}};
   return j.dump();
 }

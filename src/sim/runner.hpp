@@ -3,6 +3,7 @@
 /// rider, the sensors every plant step, and at every control period the ADC readings, the outer
 /// position loop, the controller and the drive (duty = -k_out U through Algorithm 2's PWM).
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ struct Sample {
   // AMLFC's adapted sets (E means, E widths, DE means, DE widths) and rates; the fixed
   // controller's constant ones.
   double e_mean[5], e_width[5], de_mean[5], de_width[5], beta_m, beta_v, p_e;
+  // The safety supervisor: core::SafetyState and core::Fault (or why READY does not engage) as
+  // their integer codes, and the pushback offset in theta_ref.
+  int sup_state, sup_fault;
+  double ref_offset_deg;
 };
 
 struct Metrics {
@@ -35,6 +40,11 @@ struct Metrics {
   double saturated_s = 0;     // time with |duty command| >= 1 or the current limit active
   int invalid_outputs = 0;    // control steps whose output was invalid (the motor got 0)
   double simulated_s = 0;
+  // The safety supervisor (SPEC section 8)
+  core::Fault fault = core::Fault::none; // the first fault, or why READY refused to engage
+  double fault_t_s = std::numeric_limits<double>::quiet_NaN();     // when; NaN if never
+  double motor_off_t_s = std::numeric_limits<double>::quiet_NaN(); // RUNNING ended (0: never ran)
+  core::SafetyState final_state = core::SafetyState::running;
 };
 
 struct RunResult {

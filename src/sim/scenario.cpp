@@ -65,7 +65,29 @@ constexpr Field<Pid> kPidFields[] = {
 };
 
 constexpr const char* kUnknownSection = "unknown section: use scenario, initial, target, outer, vehicle, "
-                                        "drive, rider, sensors, controller, pid or [[events]]";
+                                        "drive, rider, sensors, controller, pid, supervisor, expect or "
+                                        "[[events]]";
+
+using Sup = core::SupervisorParams<double>;
+constexpr Field<Sup> kSupervisorFields[] = {
+    {"engage_pitch_deg", &Sup::engage_pitch_deg, 1e-3, 30, "deg", "engage only with |theta| below this"},
+    {"soft_start_s", &Sup::soft_start_s, 0, 10, "s", "duty limit ramp after the engage"},
+    {"max_duty", &Sup::max_duty, 1e-3, 1, "-", "duty limit once the ramp is done"},
+    {"pitch_limit_deg", &Sup::pitch_limit_deg, 1e-3, 90, "deg", "pitch fault past this"},
+    {"pitch_hold_s", &Sup::pitch_hold_s, 0, 5, "s", "for this long"},
+    {"rider_off_hold_s", &Sup::rider_off_hold_s, 0, 5, "s", "rider absent for this long: fault"},
+    {"max_dt_s", &Sup::max_dt_s, 1e-4, 1, "s", "a control period above this is a missed deadline"},
+    {"rate_range_dps", &Sup::rate_range_dps, 1e-3, 1e4, "deg/s", "gyro reading out of range above this"},
+    {"range_hold_s", &Sup::range_hold_s, 0, 5, "s", "for this long"},
+    {"stuck_s", &Sup::stuck_s, 0, 60, "s", "a reading unchanged this long is stuck; 0: off"},
+    {"comp_tau_s", &Sup::comp_tau_s, 1e-3, 100, "s", "complementary estimate time constant"},
+    {"disagree_deg", &Sup::disagree_deg, 1e-3, 90, "deg", "inclinometer vs integrated gyro"},
+    {"disagree_hold_s", &Sup::disagree_hold_s, 0, 5, "s", "for this long"},
+    {"pushback_duty", &Sup::pushback_duty, 1e-3, 1, "-", "|duty| above this raises the nose"},
+    {"pushback_deg", &Sup::pushback_deg, 0, 15, "deg", "size of the nose-up offset; 0: off"},
+    {"pushback_rate_dps", &Sup::pushback_rate_dps, 1e-3, 100, "deg/s", "rate of the offset"},
+    {"pushback_release_dps", &Sup::pushback_release_dps, 1e-3, 100, "deg/s", "rate back to 0"},
+};
 
 /// Reads TOML nodes into the structs; every error names the source, the line and the key.
 class Reader {
@@ -200,7 +222,27 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
       r.unknown(n, section, key);
     }
   } else if (section == "initial") {
-    if (!r.field<InitialState>(kInitialFields, s.initial, section, key, n)) r.unknown(n, section, key);
+    if (key == "engaged")
+      s.initial.engaged = r.boolean(n, "initial.engaged");
+    else if (!r.field<InitialState>(kInitialFields, s.initial, section, key, n))
+      r.unknown(n, section, key);
+  } else if (section == "supervisor") {
+    if (!r.field<Sup>(kSupervisorFields, s.supervisor, section, key, n)) r.unknown(n, section, key);
+  } else if (section == "expect") {
+    s.expect.given = true;
+    if (key == "outcome")
+      s.expect.outcome = r.choice<Outcome>(
+          n, "expect.outcome",
+          {{"recovered", Outcome::recovered}, {"safe_stop", Outcome::safe_stop}, {"fell", Outcome::fell}},
+          "an outcome");
+    else if (key == "fault")
+      s.expect.fault = r.string(n, "expect.fault");
+    else if (key == "detect_within_s")
+      s.expect.detect_within_s = r.in_range(n, "expect.detect_within_s", 0, 1e6, "s");
+    else if (key == "note")
+      s.expect.note = r.string(n, "expect.note");
+    else
+      r.unknown(n, section, key);
   } else if (section == "target") {
     if (!r.field<OuterLoop>(kTargetFields, s.outer, section, key, n)) r.unknown(n, section, key);
   } else if (section == "outer") {
@@ -248,12 +290,16 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
   ev.line = static_cast<int>(t.source().begin.line);
   const std::string where = "events[" + std::to_string(index) + "]";
   const toml::node* type = t.get("type");
-  if (!type) r.fail(t, where + ".type", "missing: force_pulse, parameter_fault, sensor_fault or rider_mass");
+  if (!type)
+    r.fail(t, where + ".type",
+           "missing: force_pulse, parameter_fault, sensor_fault, rider_mass, rider_off or current_limit");
   ev.type = r.choice<EventType>(*type, where + ".type",
                                 {{"force_pulse", EventType::force_pulse},
                                  {"parameter_fault", EventType::parameter_fault},
                                  {"sensor_fault", EventType::sensor_fault},
-                                 {"rider_mass", EventType::rider_mass}},
+                                 {"rider_mass", EventType::rider_mass},
+                                 {"rider_off", EventType::rider_off},
+                                 {"current_limit", EventType::current_limit}},
                                 "an event type");
   for (const auto& [k, n] : t) {
     const std::string key(k.str());
@@ -266,8 +312,10 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
       ev.duration_s = in(0, 1e6, "s");
     else if (key == "force_n" && ev.type == EventType::force_pulse)
       ev.force_n = in(-1e5, 1e5, "N");
-    else if (key == "rider_mass_kg" && ev.type == EventType::rider_mass)
+    else if (key == "rider_mass_kg" && (ev.type == EventType::rider_mass || ev.type == EventType::rider_off))
       ev.rider_mass_kg = in(0, 250, "kg");
+    else if (key == "current_limit_a" && ev.type == EventType::current_limit)
+      ev.current_limit_a = in(1e-3, 1e4, "A");
     else if (key == "offset" && ev.type == EventType::sensor_fault)
       ev.offset = in(-1e4, 1e4, "deg or deg/s");
     else if (key == "sensor" && ev.type == EventType::sensor_fault) {
@@ -300,8 +348,9 @@ void read_document(const Reader& r, Scenario& s, const toml::table& doc) {
       }
       continue;
     }
-    static const char* const kSections[] = {"scenario", "initial", "target",  "outer",      "vehicle",
-                                            "drive",    "rider",   "sensors", "controller", "pid"};
+    static const char* const kSections[] = {"scenario",   "initial", "target",     "outer",
+                                            "vehicle",    "drive",   "rider",      "sensors",
+                                            "controller", "pid",     "supervisor", "expect"};
     if (std::find_if(std::begin(kSections), std::end(kSections),
                      [&](const char* k) { return section == k; }) == std::end(kSections))
       r.fail_at(static_cast<int>(k.source().begin.line), section, kUnknownSection);
@@ -431,6 +480,15 @@ void check_amlfc(const Scenario& s) {
 
 } // namespace
 
+const char* to_string(Outcome o) {
+  switch (o) {
+  case Outcome::recovered: return "recovered";
+  case Outcome::safe_stop: return "safe_stop";
+  case Outcome::fell: return "fell";
+  }
+  return "?";
+}
+
 void validate(const Scenario& s) {
   const auto& run = s.run;
   const double ratio = run.control_period_s / run.plant_dt_s;
@@ -449,6 +507,13 @@ void validate(const Scenario& s) {
   const char* why = nullptr;
   if (!valid(s.sensors, &why)) throw io::InputError(s.source, 0, std::string("sensors: ") + why);
   check_amlfc(s);
+  if (s.supervisor.pitch_limit_deg <= s.supervisor.engage_pitch_deg)
+    throw io::InputError(s.source, s.line_of("supervisor.pitch_limit_deg"),
+                         "'supervisor.pitch_limit_deg': " + number(s.supervisor.pitch_limit_deg) +
+                             " must be above supervisor.engage_pitch_deg " +
+                             number(s.supervisor.engage_pitch_deg));
+  if (!core::valid_params(s.supervisor))
+    throw io::InputError(s.source, 0, "supervisor: the parameters are inconsistent");
   for (const auto& e : s.events)
     if (e.type == EventType::force_pulse && e.duration_s <= 0)
       throw io::InputError(s.source, e.line, "a force_pulse needs duration_s > 0");

@@ -9,6 +9,7 @@
 
 #include "amlfc/core/amlfc.hpp"
 #include "amlfc/core/pid.hpp"
+#include "amlfc/core/supervisor.hpp"
 #include "sim/plant.hpp"
 #include "sim/sensors.hpp"
 
@@ -28,6 +29,7 @@ struct InitialState { // [initial]
   double rate_dps = 0;
   double y_m = 0;
   double v_mps = 0;
+  bool engaged = true; // start RUNNING, mid-ride; false: READY, the rider must engage (SPEC section 8)
 };
 
 struct OuterLoop {   // [target] and [outer]: SPEC section 2
@@ -44,7 +46,7 @@ struct DriveParams { // [drive] (supply_v and current_limit_a live in WipParams)
   double k_out = 1;  // duty = -k_out * U (SPEC section 2)
 };
 
-enum class EventType { force_pulse, parameter_fault, sensor_fault, rider_mass };
+enum class EventType { force_pulse, parameter_fault, sensor_fault, rider_mass, rider_off, current_limit };
 enum class SensorId { inclinometer, gyro };
 enum class SensorFault { stuck, dropout, nan, offset };
 
@@ -52,9 +54,10 @@ enum class SensorFault { stuck, dropout, nan, offset };
 struct Event {
   EventType type = EventType::force_pulse;
   double t_s = 0;
-  double duration_s = 0;    // force pulse and sensor faults; 0 = until the end
-  double force_n = 0;       // force_pulse: horizontal at the body COM, +y
-  double rider_mass_kg = 0; // rider_mass: the new mass
+  double duration_s = 0;      // force pulse and sensor faults; 0 = until the end
+  double force_n = 0;         // force_pulse: horizontal at the body COM, +y
+  double rider_mass_kg = 0;   // rider_mass: the new mass; rider_off: the mass left on the vehicle
+  double current_limit_a = 0; // current_limit: the drive's new current limit
   SensorId sensor = SensorId::gyro;
   SensorFault fault = SensorFault::stuck;
   double offset = 0; // sensor_fault offset: deg or deg/s
@@ -62,6 +65,17 @@ struct Event {
 };
 
 enum class VehicleModel { wip, cartpole };
+
+/// What a fault-injection scenario expects ([expect], scenarios/faults/): checked by `amlfc faults`.
+enum class Outcome { recovered, safe_stop, fell };
+struct Expectation {
+  bool given = false;                   // the file has an [expect] section
+  Outcome outcome = Outcome::recovered; // how the run must end
+  std::string fault = "none";           // the supervisor's reason (core::to_string), or "none"
+  double detect_within_s = 1e9;         // the fault must be detected this soon after the first event
+  std::string note;                     // one line for people: what is injected and why it ends so
+};
+const char* to_string(Outcome o);
 
 struct Scenario {
   std::string name = "default";
@@ -78,7 +92,9 @@ struct Scenario {
   DriveParams drive;
   core::AmlfcParams<double> amlfc = core::default_amlfc_params<double>(); // [controller]
   core::PidParams<double> pid;                                            // [pid]: the paper's gains
+  core::SupervisorParams<double> supervisor;                              // [supervisor] (SPEC section 8)
   std::vector<Event> events;
+  Expectation expect;               // [expect]
   std::map<std::string, int> lines; // "section.key" -> its line in the source, for later checks
 
   /// The line of "section.key" in the source, 0 if it was not there (a default or a --set).

@@ -203,3 +203,62 @@ TEST(Runner, CartPoleModelBalancesToo) {
 
 } // namespace
 } // namespace amlfc::sim
+
+namespace amlfc::sim {
+namespace {
+
+TEST(RunnerSupervisor, RiderSteppingOffZeroesTheMotorAfterTheHoldTime) {
+  Scenario s = load_scenario("balance");
+  Event off;
+  off.type = EventType::rider_off;
+  off.t_s = 5;
+  s.events.push_back(off);
+  const auto r = run(s, ControllerKind::amlfc, true);
+  EXPECT_EQ(r.metrics.fault, core::Fault::rider_absent);
+  // The hold is 0.25 s: 50 control steps at 5 ms, counted from the first step without a rider.
+  EXPECT_NEAR(r.metrics.fault_t_s, 5 + s.supervisor.rider_off_hold_s - s.run.control_period_s, 1e-9);
+  EXPECT_EQ(r.metrics.motor_off_t_s, r.metrics.fault_t_s);
+  for (const auto& row : r.samples)
+    if (row.t_s >= r.metrics.fault_t_s) ASSERT_EQ(row.duty, 0.0) << row.t_s;
+}
+
+TEST(RunnerSupervisor, NanReadingIsAFaultAtOnceAndTheMotorStaysOff) {
+  Scenario s = load_scenario("balance");
+  Event nan;
+  nan.type = EventType::sensor_fault;
+  nan.sensor = SensorId::inclinometer;
+  nan.fault = SensorFault::nan;
+  nan.t_s = 2;
+  nan.duration_s = 0.05;
+  s.events.push_back(nan);
+  const auto r = run(s, ControllerKind::fuzzy, true);
+  EXPECT_EQ(r.metrics.fault, core::Fault::sensor_non_finite);
+  EXPECT_NEAR(r.metrics.fault_t_s, 2, 1e-9);
+  EXPECT_EQ(r.metrics.final_state, core::SafetyState::fault); // latched after the burst ends
+  for (const auto& row : r.samples)
+    if (row.t_s >= 2) ASSERT_EQ(row.duty, 0.0) << row.t_s;
+}
+
+TEST(RunnerSupervisor, NotEngagedAtThirtyDegreesTheMotorNeverRuns) {
+  Scenario s = load_scenario("balance");
+  s.initial.engaged = false;
+  s.initial.theta_deg = 30;
+  const auto r = run(s, ControllerKind::amlfc, true);
+  EXPECT_EQ(r.metrics.fault, core::Fault::not_level);
+  EXPECT_LE(r.metrics.fault_t_s, s.run.control_period_s); // arming takes the first step
+  EXPECT_EQ(r.metrics.motor_off_t_s, 0);
+  for (const auto& row : r.samples) ASSERT_EQ(row.duty, 0.0) << row.t_s;
+  EXPECT_TRUE(r.metrics.fell); // nobody holds it up
+}
+
+TEST(RunnerSupervisor, LevelVehicleEngagesAndBalances) {
+  Scenario s = load_scenario("balance");
+  s.initial.engaged = false;
+  const auto r = run(s, ControllerKind::amlfc, false);
+  EXPECT_EQ(r.metrics.final_state, core::SafetyState::running);
+  EXPECT_EQ(r.metrics.fault, core::Fault::none);
+  EXPECT_FALSE(r.metrics.fell);
+}
+
+} // namespace
+} // namespace amlfc::sim
