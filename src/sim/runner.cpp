@@ -60,9 +60,15 @@ public:
     case ControllerKind::pid_tuned: out = core::step(pid_p_, pid_s_, in.e_deg, in.de_dps, ts_s_); break;
     case ControllerKind::fuzzy: out = core::step(fuzzy_p_, fuzzy_s_, in.e_deg, in.de_dps); break;
     case ControllerKind::afsmc:
-      out = core::step(
-          afsmc_p_, afsmc_s_,
-          core::AfsmcInput<double>{in.e_deg, in.de_dps, in.theta_deg, in.rate_dps, in.ref_accel_dps2}, ts_s_);
+      // theta''_ref = 0, not in.ref_accel_dps2. The reference comes from the outer loop, so its second
+      // difference carries y'', which the motor voltage sets with no lag: it fed the controller's own
+      // last output back, not a reference forward (balance, Phi = 0.1: theta''_ref = 0.19 rad/s^2
+      // per volt of the previous u_c, correlation 0.98, so +0.19/g_hat V per V). Measured with no
+      // noise or sway and g_hat fixed at 1, it lowered the boundary layer's stability limit from
+      // k/Phi = 48 to 33 1/s. What theta''_ref has without the loop through the plant (the filtered
+      // y_target ramp) is at most 1.3 deg/s^2, 0.02 V.
+      out = core::step(afsmc_p_, afsmc_s_,
+                       core::AfsmcInput<double>{in.e_deg, in.de_dps, in.theta_deg, in.rate_dps, 0.0}, ts_s_);
       break;
     case ControllerKind::lqr:
       out = core::step(
