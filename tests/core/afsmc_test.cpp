@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "amlfc/core/butterworth.hpp"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -68,7 +70,9 @@ TEST(Afsmc, DefaultParamsAreValidAndBrokenOnesAreNot) {
   p.rate_sets.mean[2] = p.rate_sets.mean[1];
   EXPECT_FALSE(valid_params(p));
   p = default_afsmc_params<double>();
-  p.phi_radps = std::numeric_limits<double>::quiet_NaN();
+  p.layer_rate_per_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(valid_params(p));
+  p.layer_rate_per_s = 0;
   EXPECT_FALSE(valid_params(p));
 }
 
@@ -107,8 +111,34 @@ TEST(Afsmc, PositiveErrorCommandsPositiveAcceleration) {
   const auto out = step(p, st, AfsmcInput<double>{2, 0, -2, 0, 0}, 0.005);
   ASSERT_TRUE(out.valid());
   EXPECT_GT(out.u, 0.0);
-  // u = (0 + 0 + 0 + k_afs sat(c1 e / Phi)) / 1 = 5 V with sat = 1 (s = 0.35 rad/s > Phi).
+  // u = (0 + 0 + 0 + k_afs sat(c1 e / Phi)) / 1 = 5 V with sat = 1 (s = 0.35 rad/s > Phi = 0.16).
   EXPECT_NEAR(out.u, 5.0, 1e-12);
+}
+
+TEST(Afsmc, InsideTheLayerTheSwitchingTermIsLambdaTimesSForEveryKHat) {
+  // k sat(s/Phi) with Phi = k / lambda_Phi: lambda_Phi s inside the layer whatever k, +-k outside;
+  // adaptation runs from |s| = Phi on. th_f = 0 and th_g = 1, so u = c1 e' + that term.
+  const auto p = default_afsmc_params<double>();
+  const double de_dps = 1, de = de_dps * kDeg;
+  for (double k : {2.0, 5.0, 12.0}) {
+    const double phi = k / p.layer_rate_per_s;
+    auto run_at = [&](double s_radps, AfsmcTelemetry<double>& tel) {
+      auto st = initial_state(p);
+      st.k_hat = k;
+      const double e_deg = (s_radps - de) / p.c1_per_s / kDeg; // s = e' + c1 e
+      return step(p, st, AfsmcInput<double>{e_deg, de_dps, -e_deg, -de_dps, 0}, 0.005, &tel).u;
+    };
+    AfsmcTelemetry<double> tel;
+    EXPECT_NEAR(run_at(0.05, tel), p.c1_per_s * de + p.layer_rate_per_s * 0.05, 1e-12) << k; // inside
+    EXPECT_NEAR(tel.phi_radps, phi, 1e-15);
+    EXPECT_FALSE(tel.adapted);
+    EXPECT_NEAR(run_at(-2 * phi, tel), p.c1_per_s * de - k, 1e-12) << k; // outside
+    EXPECT_TRUE(tel.adapted);
+    run_at(0.99 * phi, tel);
+    EXPECT_FALSE(tel.adapted) << k;
+    run_at(1.01 * phi, tel);
+    EXPECT_TRUE(tel.adapted) << k;
+  }
 }
 
 TEST(Afsmc, NonFiniteInputLeavesStateAndReturnsZero) {
@@ -182,7 +212,7 @@ TEST(Afsmc, ProjectionBoundsHoldOverRandomExtremeSteps) {
   int adapted = 0, projected = 0, saturated = 0;
   for (int k = 0; k < 100000; ++k) {
     AfsmcTelemetry<double> tel;
-    const AfsmcInput<double> in{draw(2), draw(10), draw(15), draw(80), draw(20)};
+    const AfsmcInput<double> in{draw(5), draw(10), draw(15), draw(80), draw(20)};
     const auto out = step(p, st, in, 0.005, &tel);
     ASSERT_TRUE(out.valid());
     ASSERT_TRUE(std::isfinite(out.u));
@@ -238,10 +268,12 @@ TEST(Afsmc, SlidingVariableConvergesWithExactModelAndNoAdaptation) {
   // Reaching phase: |s| falls at about k = 5 rad/s^2 from 0.87 rad/s, so within 0.2 s.
   const double s0 = std::abs(s.front());
   EXPECT_GT(s0, 0.8);
-  EXPECT_LT(std::abs(s[40]), p.phi_radps); // 0.2 s
+  EXPECT_LT(std::abs(s[40]), p.k_afs / p.layer_rate_per_s); // 0.2 s
   double s_end = 0;
   for (std::size_t k = 200; k < s.size(); ++k) s_end = std::max(s_end, std::abs(s[k]));
-  EXPECT_LT(s_end, 1e-6); // in the layer, s decays at k/Phi = 50 1/s
+  // In the layer s decays at lambda_Phi = 31 1/s, down to what the held output couples in from e,
+  // which decays at c1 = 10 1/s: about 1e-6 rad/s at 1 s.
+  EXPECT_LT(s_end, 1e-5);
   EXPECT_LT(std::abs(th.back()), 0.01);
 }
 
@@ -281,6 +313,59 @@ TEST(Afsmc, AdaptationCarriesTheLoopWhenTheSwitchingGainIsTooSmall) {
               std::abs(th0.back()));
   EXPECT_LT(late, 0.5);
   EXPECT_GT(std::abs(th0.back()), 10.0);
+}
+
+/// The linear pendulum as the vehicle's controller sees it (SPEC section 6): theta and theta'
+/// through the 20 Hz fourth-order Butterworth sampled at 1 kHz, the control every 5 ms, no noise.
+/// Returns the largest |theta| (deg) in each whole second of the run.
+std::vector<double> peaks_behind_sensor_filter(const AfsmcParams<double>& p, double theta0_deg, int seconds) {
+  const auto bw = butterworth_lowpass<double, 4>(20.0, 1000.0);
+  EXPECT_TRUE(bw.ok);
+  CascadeState<double, 2> fth, fw;
+  LinearPlant plant;
+  plant.th = theta0_deg * kDeg;
+  settle(bw.cascade, fth, theta0_deg);
+  settle(bw.cascade, fw, 0.0);
+  double th_m = theta0_deg, w_m = 0, u = 0;
+  std::vector<double> peak(static_cast<std::size_t>(seconds), 0.0);
+  auto st = initial_state(p);
+  for (int k = 0; k < seconds * 1000; ++k) {
+    if (k % 5 == 0) {
+      const auto out = step(p, st, AfsmcInput<double>{-th_m, -w_m, th_m, w_m, 0}, 0.005);
+      EXPECT_TRUE(out.valid());
+      u = out.u;
+    }
+    plant.advance(u, 0.001);
+    th_m = step(bw.cascade, fth, plant.th / kDeg);
+    w_m = step(bw.cascade, fw, plant.w / kDeg);
+    double& pk = peak[static_cast<std::size_t>(k / 1000)];
+    pk = std::max(pk, std::abs(plant.th / kDeg));
+  }
+  return peak;
+}
+
+TEST(Afsmc, LayerStaysStableBehindTheSensorFilterForEveryGHatOfTheBox) {
+  // The adaptation may move g_hat anywhere in [g_min, g_max], and 1/g_hat scales the loop gain, so
+  // the layer must hold the lagged loop at g_min too (file comment). g_hat is fixed here (no
+  // adaptation) to test exactly that, from a 2 deg start.
+  auto p = default_afsmc_params<double>();
+  p.gamma_f = p.gamma_g = p.gamma_k = 0;
+  for (double g_hat : {p.g_min, 1.0, p.g_max}) {
+    for (auto& g : p.theta_g0) g = g_hat;
+    const auto peak = peaks_behind_sensor_filter(p, 2.0, 6);
+    std::printf("AFSMC behind the 20 Hz filter, g_hat %.2f: max |theta| in s 2, 6: %.3g, %.3g deg\n", g_hat,
+                peak[1], peak[5]);
+    EXPECT_LT(peak[5], 0.01 * peak[1]) << g_hat; // decays
+  }
+  // The earlier layer (Phi = 0.1 rad/s, lambda_Phi = 50 1/s) at g_min: the lag sustains an
+  // oscillation, which is what made the vehicle chatter.
+  p.layer_rate_per_s = 50;
+  for (auto& g : p.theta_g0) g = p.g_min;
+  const auto peak = peaks_behind_sensor_filter(p, 2.0, 6);
+  std::printf(
+      "AFSMC behind the 20 Hz filter, lambda_Phi 50 at g_min: max |theta| in s 2, 6: %.3g, %.3g deg\n",
+      peak[1], peak[5]);
+  EXPECT_GT(peak[5], 0.5 * peak[1]);
 }
 
 TEST(Afsmc, FloatAgreesWithDoubleOnTheSameLoop) {

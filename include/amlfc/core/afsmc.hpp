@@ -29,6 +29,26 @@
 /// k_afs, the paper's "normalisation factor of the fuzzy control term": here the initial value of
 /// the switching gain k_hat in rad/s^2 (5 rad/s^2: larger than |f| = 22.6 x 0.087 = 2 rad/s^2 at a
 /// 5 deg lean, so the switching term alone dominates the unmodelled f while th_f is still 0).
+///
+/// The boundary layer (the paper gives no Phi). Inside it k_hat sat(s/Phi) = lambda_Phi s with
+/// lambda_Phi = k_hat/Phi, so the control is linear, u = ((c1 + lambda_Phi) e' + lambda_Phi c1 e) /
+/// g_hat, and its rate gain (c1 + lambda_Phi)/g_hat is what the sensors allow: they report the body
+/// 20-25 ms late (the 20 Hz fourth-order Butterworth alone delays 21 ms). Linearised on the default
+/// vehicle (motor, wheel, that filter, the held output) the loop loses its gain margin at a rate
+/// gain of 64 V/(rad/s), near 65 rad/s; in simulation the 8 Hz limit cycle starts at 58. Noise is
+/// no concern: s carries 0.45 deg/s rms (0.008 rad/s), 20 times less than Phi.
+/// The first choice, Phi = 0.1 rad/s (lambda_Phi = 50 1/s), had a rate gain of 60/g_hat: a gain
+/// margin of 1.06 at g_hat = 1 and none below 0.94. The limit cycle keeps s u > 0, which the g law
+/// reads as g below g_hat: the active th_g reached g_min within 4 s of the balance scenario, and the
+/// drive spent 11 s of every 20 at the current limit.
+/// So lambda_Phi is the largest that stays stable for every g_hat the projection allows: 31.25 1/s
+/// gives 55.7 V/(rad/s) at g_hat = g_min, a linear gain margin of 1.15 (the limit cycle appears at
+/// 35.7 1/s in simulation), and 1.56 (phase margin 34 deg) at g_hat = 1. A softer loop does worse:
+/// inside the layer the back-EMF, a term of f proportional to the wheel speed that the (theta,
+/// theta') basis cannot hold, moves the lean, and 50 kg riders fall: 2 of the rider sweep's 30 runs
+/// at lambda_Phi = 27.8 1/s, 3 at 25, none at 31.25. Phi = k_hat/lambda_Phi follows k_hat, so the
+/// gain that the lag bounds does not grow as k_hat adapts (with Phi fixed, k_hat up to k_max would
+/// triple it); Phi = 0.16 rad/s at k_hat = k_afs.
 
 #include "amlfc/core/control.hpp"
 
@@ -46,9 +66,8 @@ template <typename T, std::size_t NX = 5, std::size_t NV = 5> struct AfsmcParams
   T k_max = T(15);      // [rad/s^2] projection bound of k_hat, >= k_afs. Below g_min u_max = 17.8, so
                         // the switching term alone never saturates the output (which would freeze
                         // the adaptation for good)
-  T phi_radps = T(0.1); // [rad/s] boundary layer Phi of sat(s/Phi), > 0. About 5.7 deg/s: above the
-                        // sensor noise of s (0.8 deg/s + c1 x 0.2 deg = 2.8 deg/s), and k/Phi = 50 1/s
-                        // keeps the layer's pole well inside the 200 Hz loop
+  T layer_rate_per_s = T(31.25); // [1/s] lambda_Phi = k_hat/Phi, > 0: inside the boundary layer
+                                 // k_hat sat(s/Phi) = lambda_Phi s (see the file comment)
   // Projection
   T g_min = T(0.74); // [rad/s^2/V] lower bound of each th_g,l, > 0. Paper 0.74
   T g_max = T(1.46); // [rad/s^2/V] upper bound of each th_g,l, >= g_min. Paper 1.46
@@ -95,7 +114,8 @@ template <typename T> struct AfsmcInput {
   T de_dps = T(0);         // e' = theta'_ref - theta' (gyro)
   T theta_deg = T(0);      // theta, the basis input
   T rate_dps = T(0);       // theta', the basis input
-  T ref_accel_dps2 = T(0); // theta''_ref
+  T ref_accel_dps2 = T(0); // theta''_ref of an exogenous reference (one derived from the plant's
+                           // response feeds the output back: see the runner, which passes 0)
 };
 
 /// What one step did, for logs and reports.
@@ -105,6 +125,7 @@ template <typename T, std::size_t NX = 5, std::size_t NV = 5> struct AfsmcTeleme
   T f_hat = T(0);              // [rad/s^2]
   T g_hat = T(0);              // [rad/s^2/V]
   T k_hat = T(0);              // [rad/s^2] gain used this step
+  T phi_radps = T(0);          // [rad/s] boundary layer Phi = k_hat / lambda_Phi this step
   T u_unclamped_v = T(0);      // [V] before the +-u_max clamp
   bool saturated = false;      // |u_c| >= u_max
   bool adapted = false;        // the laws ran (|s| >= Phi and not saturated)
@@ -165,9 +186,9 @@ inline bool valid_params(const AfsmcParams<T, NX, NV>& p) {
   auto fin = [](T x) { return std::isfinite(x); };
   bool ok = fin(p.c1_per_s) && p.c1_per_s > T(0) && fin(p.gamma_f) && p.gamma_f >= T(0) && fin(p.gamma_g) &&
             p.gamma_g >= T(0) && fin(p.gamma_k) && p.gamma_k >= T(0) && fin(p.k_afs) && p.k_afs >= T(0) &&
-            fin(p.k_max) && p.k_max >= p.k_afs && fin(p.phi_radps) && p.phi_radps > T(0) && fin(p.g_min) &&
-            p.g_min > T(0) && fin(p.g_max) && p.g_max >= p.g_min && fin(p.f_max) && p.f_max > T(0) &&
-            fin(p.u_max_v) && p.u_max_v > T(0) && detail::valid_bank(p.theta_sets) &&
+            fin(p.k_max) && p.k_max >= p.k_afs && fin(p.layer_rate_per_s) && p.layer_rate_per_s > T(0) &&
+            fin(p.g_min) && p.g_min > T(0) && fin(p.g_max) && p.g_max >= p.g_min && fin(p.f_max) &&
+            p.f_max > T(0) && fin(p.u_max_v) && p.u_max_v > T(0) && detail::valid_bank(p.theta_sets) &&
             detail::valid_bank(p.rate_sets);
   for (std::size_t l = 0; l < NX * NV; ++l)
     ok = ok && fin(p.theta_f0[l]) && fin(p.theta_g0[l]) && p.theta_f0[l] >= -p.f_max &&
@@ -213,20 +234,22 @@ inline ControlOutput<T> step(const AfsmcParams<T, NX, NV>& p, AfsmcState<T, NX, 
     gh += st.theta_g[l] * t.xi[l]; // g_hat = th_g' xi >= g_min > 0: a convex combination
   }
   const T s = de + p.c1_per_s * e; // s = e' + c1 e
-  const T sat = detail::clamp(s / p.phi_radps, T(-1), T(1));
+  // k sat(s/Phi) with Phi = k / lambda_Phi, written without the division (k may be 0)
+  const T sw = detail::clamp(p.layer_rate_per_s * s, -st.k_hat, st.k_hat);
   // u_c = (-f_hat + theta''_ref + c1 e' + k sat(s/Phi)) / g_hat
-  const T u = (-fh + ref_acc + p.c1_per_s * de + st.k_hat * sat) / gh;
+  const T u = (-fh + ref_acc + p.c1_per_s * de + sw) / gh;
   t.s_radps = s;
   t.f_hat = fh;
   t.g_hat = gh;
   t.k_hat = st.k_hat;
+  t.phi_radps = st.k_hat / p.layer_rate_per_s;
   t.u_unclamped_v = u;
   if (!std::isfinite(u)) return {T(0), Status::non_finite_output};
   t.saturated = (u < T(0) ? -u : u) >= p.u_max_v;
   const T u_out = detail::clamp(u, -p.u_max_v, p.u_max_v);
 
   const T abs_s = s < T(0) ? -s : s;
-  if (abs_s >= p.phi_radps && !t.saturated) { // frozen in the boundary layer and at saturation
+  if (abs_s >= t.phi_radps && !t.saturated) { // frozen in the boundary layer and at saturation
     const T kf = -p.gamma_f * s * dt_s;       // th_f' = -gamma_f s xi
     const T kg = -p.gamma_g * s * u * dt_s;   // th_g' = -gamma_g s xi u_c
     auto next = st;

@@ -201,5 +201,17 @@ TEST(Runner, CartPoleModelBalancesToo) {
     EXPECT_FALSE(run(s, kind, false).metrics.fell);
 }
 
+TEST(Runner, AfsmcLeavesTheDriveHeadroomInEveryScenario) {
+  // AFSMC once limit-cycled at 8 Hz against the sensors' lag: RMS duty 0.39 and 11 s of every 20 at
+  // the current limit (include/amlfc/core/afsmc.hpp, the boundary layer). A balancing vehicle
+  // needs the motor's margin for the rider: the tuned PID runs at RMS duty 0.07.
+  for (const auto& name : list_scenarios()) {
+    const auto m = run(load_scenario(name), ControllerKind::afsmc, false).metrics;
+    EXPECT_FALSE(m.fell) << name;
+    EXPECT_LT(m.rms_duty, 0.1) << name;
+    EXPECT_LT(m.saturated_s, 0.2) << name;
+  }
+}
+
 } // namespace
 } // namespace amlfc::sim
