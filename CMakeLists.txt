@@ -29,22 +29,25 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 file(GLOB_RECURSE AMLFC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(amlfc_host STATIC ${AMLFC_HOST_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
-                               ${CMAKE_CURRENT_BINARY_DIR}/builtin_tuning.cpp)
+                               ${CMAKE_CURRENT_BINARY_DIR}/builtin_faults.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_tuning.cpp)
 target_include_directories(amlfc_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(amlfc_host PUBLIC amlfc_core tomlplusplus::tomlplusplus Eigen3::Eigen nlohmann_json::nlohmann_json)
 
-# scenarios/*.toml and tuning/*.toml, compiled in so that `--scenario NAME` and `pid-tuned` need
-# no file at run time.
-foreach(kind scenarios tuning)
-  file(GLOB files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*.toml)
+# scenarios/*.toml, scenarios/faults/*.toml and tuning/*.toml, compiled in so that `--scenario
+# NAME`, `amlfc faults` and `pid-tuned` need no file at run time. Each entry is NAME:DIRECTORY.
+foreach(entry scenarios:scenarios faults:scenarios/faults tuning:tuning)
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 kind)
+  list(GET parts 1 dir)
+  file(GLOB files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.toml)
   set(func builtin_${kind})
   add_custom_command(
     OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_${kind}.cpp
     COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/builtin_${kind}.cpp
-            -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/${kind} -DFUNC=${func}
+            -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/${dir} -DFUNC=${func}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
     DEPENDS ${files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
-    COMMENT "Embedding ${kind}/*.toml")
+    COMMENT "Embedding ${dir}/*.toml")
 endforeach()
 target_compile_options(amlfc_host PRIVATE ${AMLFC_WARNINGS})
 

@@ -8,7 +8,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"amlfc: the adaptive Mamdani-like fuzzy controller (AMLFC) of a single-wheel vehicle.\n"
                "Inputs are the angle error e [deg] and its rate de [deg/s]; the output U is normalised\n"
-               "(the drive applies duty = -k_out * U). Exit codes: 0 success, 2 bad input or usage.",
+               "(the drive applies duty = -k_out * U). Exit codes: 0 success, 2 bad input or usage\n"
+               "(amlfc faults: 1 when an outcome is not the expected one).",
                "amlfc"};
   app.set_version_flag("--version", "amlfc 0.1.0");
   app.require_subcommand(1);
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   amlfc::app::add_compare_command(app);
   amlfc::app::add_tune_command(app);
   amlfc::app::add_design_command(app);
+  amlfc::app::add_faults_command(app);
   amlfc::app::add_demo_command(app);
   if (argc > 1 && argv[1][0] != '-' &&
       app.get_subcommands([&](const CLI::App* s) { return s->get_name() == argv[1]; }).empty()) {

@@ -12,6 +12,8 @@ struct BuiltinScenario {
 };
 
 std::span<const BuiltinScenario> builtin_scenarios();
+/// scenarios/faults/*.toml: the fault-injection cases of `amlfc faults`, loadable as faults/NAME.
+std::span<const BuiltinScenario> builtin_faults();
 /// tuning/*.toml: scenario overlays made by `amlfc tune`, e.g. pid_tuned ([pid] gains).
 std::span<const BuiltinScenario> builtin_tuning();
 

@@ -406,6 +406,12 @@ Scenario load_scenario(const std::string& name_or_path) {
       s.name = b.name;
       return s;
     }
+  for (const auto& b : builtin_faults())
+    if (name_or_path == std::string("faults/") + b.name) {
+      auto s = parse_scenario(b.toml, std::string("scenarios/faults/") + b.name + ".toml");
+      s.name = b.name;
+      return s;
+    }
   if (!std::filesystem::exists(name_or_path)) {
     std::string names;
     for (const auto& n : list_scenarios()) names += (names.empty() ? "" : ", ") + n;

@@ -106,7 +106,7 @@ struct Scenario {
 
 /// Parses TOML text; `source` names it in errors. Throws io::InputError.
 Scenario parse_scenario(const std::string& text, const std::string& source);
-/// A built-in name (see list_scenarios) or a path to a .toml file.
+/// A built-in name (see list_scenarios), faults/NAME (scenarios/faults/) or a path to a .toml file.
 Scenario load_scenario(const std::string& name_or_path);
 /// Names of the built-in scenarios.
 std::vector<std::string> list_scenarios();

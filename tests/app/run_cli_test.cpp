@@ -113,3 +113,27 @@ TEST_F(Cli, TunePidWritesAnOverlayThatRunAccepts) {
 }
 
 } // namespace
+
+namespace {
+
+TEST_F(Cli, FaultsPrintsOneRowPerFaultAndExitsOneWhenAnOutcomeDiffers) {
+  const auto r = run("faults");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  for (const char* name : {"gyro_stuck", "inclinometer_nan_burst", "inclinometer_dropout", "gyro_bias_step",
+                           "rider_off_at_speed", "current_limit_halved", "push_at_speed", "tilt_30deg"})
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  EXPECT_NE(r.out.find("detection [ms]"), std::string::npos);
+  // A file that expects the wrong outcome: the row says so and the exit code is 1.
+  const auto wrong = file("wrong.toml", "[initial]\ntheta_deg = 30\nengaged = false\n[expect]\n"
+                                        "outcome = \"recovered\"\nfault = \"none\"\n");
+  const auto w = run("faults '" + wrong.string() + "'");
+  EXPECT_EQ(w.code, 1);
+  EXPECT_NE(w.out.find("UNEXPECTED"), std::string::npos) << w.out;
+  const auto bad = file("bad.toml", "[expect]\noutcome = \"exploded\"\n");
+  const auto b = run("faults '" + bad.string() + "'");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find(bad.string() + ":2:"), std::string::npos) << b.err;
+  EXPECT_EQ(b.out, "");
+}
+
+} // namespace

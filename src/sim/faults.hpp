@@ -1,0 +1,38 @@
+#pragma once
+/// Fault injection (SPEC section 8): the scenarios of scenarios/faults/ (or any with an [expect]
+/// section) run behind the safety supervisor, one row each: what was injected, whether and how
+/// fast the supervisor detected it, how fast the motor was zeroed, and how the ride ended.
+
+#include <string>
+#include <vector>
+
+#include "sim/runner.hpp"
+
+namespace amlfc::sim {
+
+struct FaultRow {
+  std::string name;
+  Expectation expect;
+  Metrics metrics;
+  double injected_t_s = 0;    // the first event, or 0 (a fault present from the start)
+  bool detected = false;      // the supervisor reported a fault or refused to engage
+  double detect_ms = 0;       // from the injection to the report; NaN if not detected
+  double motor_zeroed_ms = 0; // from the injection to the end of RUNNING; NaN if it never ended
+  Outcome outcome = Outcome::recovered;
+  bool as_expected = false; // outcome, fault reason and detection time as the file says
+};
+
+/// How a run ended: recovered (upright, still RUNNING), safe stop (the supervisor took the motor
+/// away for a reason other than the pitch limit), fell (it fell while driven, or the pitch limit
+/// had to cut a motor that had already lost the vehicle).
+Outcome outcome_of(const Metrics& m);
+
+/// The built-in fault scenarios (scenarios/faults/), by name.
+std::vector<std::string> list_faults();
+/// Runs each scenario (built-in fault names or files) with the controller.
+std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios, ControllerKind controller);
+
+std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind controller);
+std::string faults_json(const std::vector<FaultRow>& rows, ControllerKind controller);
+
+} // namespace amlfc::sim

@@ -1,0 +1,63 @@
+// Fault injection: every scenario of scenarios/faults/ ends as its [expect] section says, behind
+// the safety supervisor, with AMLFC (the default of `amlfc faults`).
+#include "sim/faults.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+namespace amlfc::sim {
+namespace {
+
+TEST(Faults, EveryBuiltInFaultEndsAsItsFileExpects) {
+  const auto names = list_faults();
+  ASSERT_GE(names.size(), 8u); // the eight cases, at least
+  const auto rows = run_faults(names, ControllerKind::amlfc);
+  for (const auto& r : rows) {
+    EXPECT_TRUE(r.expect.given) << r.name << " has no [expect] section";
+    EXPECT_TRUE(r.as_expected) << r.name << ": " << to_string(r.outcome) << ", " << core::to_string(r.metrics.fault)
+                               << " after " << r.detect_ms << " ms; expected " << to_string(r.expect.outcome)
+                               << ", " << r.expect.fault;
+    if (r.expect.fault != "none") {
+      // A detected fault takes the motor away at once, and no later than the file allows.
+      EXPECT_TRUE(r.detected) << r.name;
+      EXPECT_LE(r.motor_zeroed_ms, 1e3 * r.expect.detect_within_s + 1e-6) << r.name;
+    } else {
+      EXPECT_FALSE(r.detected) << r.name;
+      EXPECT_FALSE(r.metrics.fell) << r.name;
+    }
+  }
+}
+
+TEST(Faults, OutcomeSaysWhoStoppedTheMotor) {
+  Metrics m;
+  m.final_state = core::SafetyState::running;
+  EXPECT_EQ(outcome_of(m), Outcome::recovered);
+  m.fell = true;
+  EXPECT_EQ(outcome_of(m), Outcome::fell); // fell with the motor driven
+  m.final_state = core::SafetyState::fault;
+  m.fault = core::Fault::pitch_limit;
+  EXPECT_EQ(outcome_of(m), Outcome::fell); // the pitch limit cut a motor that had lost the vehicle
+  m.fault = core::Fault::sensor_stuck;
+  EXPECT_EQ(outcome_of(m), Outcome::safe_stop);
+}
+
+TEST(Faults, AWrongExpectationIsReportedAndTheJsonHasEveryColumn) {
+  // The paper-gain PID from a 30 deg lean behind the engage gate: never engages. A file that
+  // expected it to recover must be flagged.
+  Scenario s = load_scenario("faults/tilt_30deg");
+  ASSERT_EQ(s.expect.outcome, Outcome::safe_stop);
+  const auto rows = run_faults({"faults/tilt_30deg", "faults/push_at_speed"}, ControllerKind::pid);
+  EXPECT_TRUE(rows[0].as_expected);
+  const auto j = nlohmann::json::parse(faults_json(rows, ControllerKind::pid));
+  EXPECT_EQ(j["controller"], "pid");
+  for (const char* key : {"fault", "detected", "reason", "detection_ms", "motor_zeroed_ms", "outcome",
+                          "expected_outcome", "as_expected"})
+    EXPECT_TRUE(j["faults"][0].contains(key)) << key;
+  EXPECT_EQ(j["faults"][0]["reason"], "not level");
+  EXPECT_NE(faults_text(rows, ControllerKind::pid).find("of 2 as expected"), std::string::npos);
+}
+
+} // namespace
+} // namespace amlfc::sim
