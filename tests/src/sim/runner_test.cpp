@@ -236,13 +236,7 @@ TEST(RunnerSupervisor, RiderSteppingOffZeroesTheMotorAfterTheHoldTime) {
 
 TEST(RunnerSupervisor, NanReadingIsAFaultAtOnceAndTheMotorStaysOff) {
   Scenario s = load_scenario("balance");
-  Event nan;
-  nan.type = EventType::sensor_fault;
-  nan.sensor = SensorId::inclinometer;
-  nan.fault = SensorFault::nan;
-  nan.t_s = 2;
-  nan.duration_s = 0.05;
-  s.events.push_back(nan);
+  s.events.push_back(sensor_fault(SensorId::inclinometer, SensorFault::nan, 2, 0.05));
   const auto r = run(s, ControllerKind::fuzzy, true);
   EXPECT_EQ(r.metrics.fault, core::Fault::sensor_non_finite);
   EXPECT_NEAR(r.metrics.fault_t_s, 2, 1e-9);
