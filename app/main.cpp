@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   amlfc::app::add_fis_commands(app);
   amlfc::app::add_run_command(app);
   amlfc::app::add_compare_command(app);
+  amlfc::app::add_sweep_command(app);
   amlfc::app::add_tune_command(app);
   amlfc::app::add_design_command(app);
   amlfc::app::add_demo_command(app);

@@ -1,0 +1,277 @@
+// amlfc sweep: a grid or Monte Carlo sweep over any scenario key, on threads, resumable and
+// sharded; `sweep merge` joins shards and `sweep summary` reduces a results file.
+//
+// No partial output: every argument, the scenario of every row of the shard and the existing
+// file are checked before the file is opened for writing. Then each row is one write(2) of a whole
+// line on an O_APPEND descriptor, so a crash loses only the rows in flight and at most cuts the
+// last line short, which the next run drops (and truncates away) before it appends.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "io/io.hpp"
+#include "sim/sweep.hpp"
+
+namespace amlfc::app {
+namespace {
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const auto comma = list.find(',', start);
+    const auto item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+/// The results file, open for appending and locked against a second writer.
+class Appender {
+public:
+  explicit Appender(const std::string& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
+    if (fd_ < 0) throw io::InputError(path, 0, std::string("cannot write the file: ") + std::strerror(errno));
+    // A file system without locks (some NFS set-ups) is no reason to stop: shards write apart.
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+      ::close(fd_);
+      throw io::InputError(path, 0, "another process is writing this file (it holds its lock)");
+    }
+  }
+  Appender(const Appender&) = delete;
+  Appender& operator=(const Appender&) = delete;
+  ~Appender() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+  void truncate(std::size_t bytes) {
+    if (::ftruncate(fd_, static_cast<off_t>(bytes)) != 0) fail();
+  }
+  /// One line, whole: a single write unless the kernel takes less.
+  void line(const std::string& text) {
+    const std::string s = text + "\n";
+    for (std::size_t done = 0; done < s.size();) {
+      const ssize_t n = ::write(fd_, s.data() + done, s.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) fail();
+      done += static_cast<std::size_t>(n);
+    }
+  }
+  void close() {
+    const int fd = fd_;
+    fd_ = -1;
+    if (::fsync(fd) != 0 || ::close(fd) != 0) fail();
+  }
+
+private:
+  [[noreturn]] void fail() const {
+    throw io::InputError(path_, 0, std::string("cannot write the file: ") + std::strerror(errno));
+  }
+  std::string path_;
+  int fd_ = -1;
+};
+
+/// Progress on standard error: a bar redrawn in place on a terminal, a line every 10 s otherwise.
+class Progress {
+public:
+  Progress(std::size_t total, std::size_t runs_per_row, bool quiet)
+      : total_(total), runs_per_row_(runs_per_row), quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0),
+        start_(Clock::now()), last_(start_) {}
+
+  void row_done() {
+    ++done_;
+    if (quiet_) return;
+    const auto now = Clock::now();
+    if (now - last_ < (tty_ ? std::chrono::milliseconds(100) : std::chrono::milliseconds(10000))) return;
+    last_ = now;
+    print(false);
+  }
+  void finish() {
+    if (!quiet_) print(true);
+  }
+  /// Ends a bar left mid-line, so that an error message starts on its own line.
+  void abort() const {
+    if (!quiet_ && tty_ && last_ != start_) std::fputc('\n', stderr);
+  }
+
+private:
+  using Clock = std::chrono::steady_clock;
+  void print(bool final) const {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const auto text = sim::progress_text(done_, total_, runs_per_row_, elapsed, tty_);
+    if (tty_)
+      std::fprintf(stderr, "\r%s\x1b[K%s", text.c_str(), final ? "\n" : "");
+    else
+      std::fprintf(stderr, "%s\n", text.c_str());
+    std::fflush(stderr);
+  }
+  std::size_t total_, runs_per_row_, done_ = 0;
+  bool quiet_, tty_;
+  Clock::time_point start_, last_;
+};
+
+void add_merge(CLI::App& sweep) {
+  struct Opts {
+    std::string out;
+    std::vector<std::string> shards;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = sweep.add_subcommand(
+      "merge", "Join the results files of one sweep's shards into OUT: one header, each row once, sorted\n"
+               "by row. Refuses files of different sweeps and rows whose copies differ.");
+  cmd->add_option("out", o->out, "The merged file (written atomically; may be one of the inputs)")
+      ->required()
+      ->type_name("OUT.jsonl");
+  cmd->add_option("shards", o->shards, "The shards' results files")->required()->type_name("SHARD.jsonl...");
+  cmd->callback([o] {
+    std::vector<sim::SweepFile> files;
+    for (const auto& p : o->shards) files.push_back(sim::parse_sweep_file(io::read_text(p), p));
+    const auto m = sim::merge_sweep_files(files);
+    io::write_atomic(o->out, m.text);
+    std::printf("%s: %zu of %zu rows from %zu files", o->out.c_str(), m.rows, m.total_rows, files.size());
+    if (m.duplicates) std::printf(", %zu duplicate rows dropped", m.duplicates);
+    if (m.dropped_tails) std::printf(", %zu truncated last lines dropped", m.dropped_tails);
+    if (m.rows < m.total_rows) std::printf("; %zu rows missing", m.total_rows - m.rows);
+    std::printf("\n");
+  });
+}
+
+void add_summary(CLI::App& sweep) {
+  struct Opts {
+    std::string file;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = sweep.add_subcommand(
+      "summary", "Per controller: runs, falls, fall rate and the RMSE [deg] (eq. 23) percentiles p5, p50,\n"
+                 "p95 and max over the runs that stayed upright.");
+  cmd->add_option("file", o->file, "A results file of amlfc sweep or sweep merge")
+      ->required()
+      ->type_name("FILE.jsonl");
+  cmd->add_flag("--json", o->json, "Print one JSON object instead of the table");
+  cmd->callback([o] {
+    const auto f = sim::parse_sweep_file(io::read_text(o->file), o->file);
+    const auto s = sim::summarize(f);
+    std::printf("%s", o->json ? (sim::summary_json(s) + "\n").c_str() : sim::summary_text(s).c_str());
+  });
+}
+
+} // namespace
+
+void add_sweep_command(CLI::App& root) {
+  struct Opts {
+    std::string scenario, controllers, out, shard = "0/1";
+    std::vector<std::string> vary, sets;
+    std::size_t samples = 0;
+    std::uint64_t seed = 1;
+    unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = root.add_subcommand(
+      "sweep",
+      "Run a scenario over a grid (each --vary KEY=LO:HI:N, full factorial) or Monte Carlo samples\n"
+      "(--samples N, each KEY uniform in [LO, HI]) of any scenario keys, every controller per row, on\n"
+      "threads. Each row gets its own simulation seed from --seed and the row index (unless\n"
+      "scenario.seed is set or varied). Rows go to --out as JSON lines, the first line a header;\n"
+      "a rerun with the same arguments runs only the missing rows. Rows are identical whatever\n"
+      "--threads and --shard.");
+  cmd->add_option("--scenario", o->scenario, "A built-in scenario name or a .toml file")
+      ->type_name("NAME|FILE");
+  cmd->add_option("--controllers", o->controllers,
+                  "Comma-separated: amlfc, fuzzy, pid, pid-tuned, afsmc, lqr")
+      ->type_name("LIST");
+  cmd->add_option("--vary", o->vary,
+                  "A scenario key (as --set takes it) and its range: KEY=LO:HI:N points in a grid,\n"
+                  "KEY=LO:HI with --samples (repeatable)")
+      ->type_name("KEY=LO:HI[:N]")
+      ->allow_extra_args(false);
+  cmd->add_option("--set", o->sets,
+                  "Fix a scenario key for every row, e.g. scenario.duration_s=10 (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  cmd->add_option("--samples", o->samples, "Monte Carlo: this many rows, each --vary key drawn uniformly")
+      ->check(CLI::Range(std::size_t{1}, sim::kMaxSweepRows))
+      ->type_name("N");
+  cmd->add_option("--seed", o->seed, "Seeds the Monte Carlo draws and every row's simulation seed")
+      ->capture_default_str()
+      ->type_name("S");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: the hardware's)")
+      ->check(CLI::Range(1u, 1024u))
+      ->capture_default_str()
+      ->type_name("T");
+  cmd->add_option("--shard", o->shard, "Run only the rows with row % N == i (job arrays; merge after)")
+      ->capture_default_str()
+      ->type_name("i/N");
+  cmd->add_option("--out", o->out, "The results file (JSON lines); appended to and resumed")
+      ->type_name("FILE.jsonl");
+  cmd->add_flag("--quiet", o->quiet, "No progress on standard error");
+  add_merge(*cmd);
+  add_summary(*cmd);
+  cmd->callback([o, cmd] {
+    if (!cmd->get_subcommands().empty()) return; // merge or summary ran
+    if (o->scenario.empty()) throw io::InputError("amlfc sweep", 0, "--scenario NAME|FILE is required");
+    if (o->controllers.empty()) throw io::InputError("amlfc sweep", 0, "--controllers LIST is required");
+    if (o->out.empty() || o->out == "-")
+      throw io::InputError("amlfc sweep", 0, "--out FILE.jsonl is required (a file, to resume from)");
+    sim::SweepSpec spec;
+    spec.scenario = o->scenario;
+    for (const auto& name : split(o->controllers)) spec.controllers.push_back(sim::parse_controller(name));
+    spec.sets = o->sets;
+    spec.samples = o->samples;
+    spec.seed = o->seed;
+    for (const auto& v : o->vary) spec.vary.push_back(sim::parse_vary(v, o->samples > 0));
+    const auto shard = sim::parse_shard(o->shard);
+    const auto plan = sim::plan_sweep(spec);
+    const auto rows = sim::shard_rows(plan, shard);
+    sim::check_rows(plan, rows);
+
+    Appender file(o->out);
+    const auto existing = sim::parse_sweep_file(io::read_text(o->out), o->out);
+    if (!existing.header.empty() && existing.fingerprint != plan.fingerprint)
+      throw io::InputError(o->out, 1,
+                           "holds another sweep (fingerprint " + existing.fingerprint +
+                               "; these arguments make " + plan.fingerprint +
+                               "): give its arguments to resume it, or another --out");
+    if (existing.dropped_tail) {
+      file.truncate(existing.kept_bytes);
+      if (!o->quiet)
+        std::fprintf(stderr,
+                     "amlfc: %s: dropped a truncated last line (a write cut short); its row runs again\n",
+                     o->out.c_str());
+    }
+    if (existing.header.empty()) file.line(plan.header);
+    std::vector<std::size_t> todo;
+    for (const auto r : rows)
+      if (!existing.rows.count(r)) todo.push_back(r);
+    if (!o->quiet && todo.size() < rows.size())
+      std::fprintf(stderr, "amlfc: %s: %zu of this shard's %zu rows are done; running the other %zu\n",
+                   o->out.c_str(), rows.size() - todo.size(), rows.size(), todo.size());
+    Progress progress(todo.size(), plan.spec.controllers.size(), o->quiet);
+    try {
+      sim::run_rows(plan, todo, o->threads, [&](std::size_t, const std::string& line) {
+        file.line(line);
+        progress.row_done();
+      });
+    } catch (...) {
+      progress.abort();
+      throw;
+    }
+    progress.finish();
+    file.close();
+  });
+}
+
+} // namespace amlfc::app
