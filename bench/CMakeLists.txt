@@ -11,7 +11,8 @@ add_executable(amlfc_bench
   fuzzylite_bench.cpp
   inference_bench.cpp
   amlfc_step_bench.cpp
-  sim_bench.cpp)
+  sim_bench.cpp
+  sweep_bench.cpp)
 target_include_directories(amlfc_bench SYSTEM PRIVATE ${FUZZYLITE_INCLUDE_DIR})
 target_link_libraries(amlfc_bench PRIVATE amlfc_host benchmark::benchmark ${FUZZYLITE_LIBRARY})
 target_compile_options(amlfc_bench PRIVATE ${AMLFC_WARNINGS})
