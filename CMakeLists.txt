@@ -31,7 +31,9 @@ file(GLOB_RECURSE AMLFC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(amlfc_host STATIC ${AMLFC_HOST_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/builtin_faults.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_tuning.cpp)
 target_include_directories(amlfc_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(amlfc_host PUBLIC amlfc_core tomlplusplus::tomlplusplus Eigen3::Eigen nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED) # amlfc sweep runs on threads
+target_link_libraries(amlfc_host PUBLIC amlfc_core tomlplusplus::tomlplusplus Eigen3::Eigen nlohmann_json::nlohmann_json
+                                        Threads::Threads)
 
 # scenarios/*.toml, scenarios/faults/*.toml and tuning/*.toml, compiled in so that `--scenario
 # NAME`, `amlfc faults` and `pid-tuned` need no file at run time. Each entry is NAME:DIRECTORY.
