@@ -1,0 +1,521 @@
+#pragma once
+/// The serial link between the host plant and the controller on the target (SPEC section 10):
+/// one frame format, its CRC, sequence numbers and the messages both sides exchange. The same
+/// header is compiled into the firmware and into the host. Freestanding: no heap, no exceptions,
+/// no I/O; frames are encoded into and decoded from buffers the caller provides.
+///
+/// A frame on the wire (multi-byte fields little-endian, floats as IEEE-754 binary32 bits):
+///
+///   0xA5 0x5A | version | type | length | seq (u16) | payload (length bytes) | crc (u16)
+///
+/// crc is CRC-16/CCITT-FALSE (polynomial 0x1021, initial value 0xFFFF, no reflection, no final
+/// xor; check value 0x29B1 for "123456789") over version .. payload. Every type has one payload
+/// length, so a corrupted length or type is caught from the header alone, before the decoder
+/// waits for bytes that will never come. After any error the decoder drops one byte and hunts for
+/// the next sync pair, so a frame that starts inside a damaged one is still found. CRC-16 with
+/// this polynomial detects every error of 1, 2 or 3 bits and every odd number of flipped bits in
+/// frames this short, and every burst of up to 16 bits.
+///
+/// seq numbers each direction's frames: the host numbers its requests, the target its replies
+/// (a reply also carries the seq of the request it answers). SequenceTracker classifies an
+/// arriving seq as the next one, a gap (frames lost), a replay (the same seq again) or stale
+/// (older than the last one: out of order).
+
+#include <array>
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace amlfc::link {
+
+inline constexpr std::uint8_t kSync0 = 0xA5;
+inline constexpr std::uint8_t kSync1 = 0x5A;
+inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::size_t kHeaderBytes = 7; // sync0 sync1 version type length seq(2)
+inline constexpr std::size_t kCrcBytes = 2;
+
+// --- CRC-16/CCITT-FALSE ------------------------------------------------------------------------
+
+namespace detail {
+/// crc_table[n] is the CRC register change for the top nibble n: a 16-entry table, 32 bytes of
+/// flash, half the work of the bit-by-bit loop per byte.
+constexpr std::array<std::uint16_t, 16> make_crc_nibble_table() {
+  std::array<std::uint16_t, 16> t{};
+  for (std::uint16_t n = 0; n < 16; ++n) {
+    std::uint16_t r = static_cast<std::uint16_t>(n << 12);
+    for (int bit = 0; bit < 4; ++bit)
+      r = static_cast<std::uint16_t>((r & 0x8000u) ? (r << 1) ^ 0x1021u : (r << 1));
+    t[n] = r;
+  }
+  return t;
+}
+inline constexpr std::array<std::uint16_t, 16> kCrcNibble = make_crc_nibble_table();
+} // namespace detail
+
+inline constexpr std::uint16_t kCrcInit = 0xFFFF;
+
+/// Continues a CRC-16/CCITT-FALSE over `data` from the register value `crc` (kCrcInit to start).
+constexpr std::uint16_t crc16(std::span<const std::uint8_t> data, std::uint16_t crc = kCrcInit) {
+  for (const std::uint8_t b : data) {
+    crc = static_cast<std::uint16_t>((crc << 4) ^ detail::kCrcNibble[((crc >> 12) ^ (b >> 4)) & 0xFu]);
+    crc = static_cast<std::uint16_t>((crc << 4) ^ detail::kCrcNibble[((crc >> 12) ^ (b & 0xFu)) & 0xFu]);
+  }
+  return crc;
+}
+
+// --- payload serialisation -----------------------------------------------------------------------
+
+/// Writes fields little-endian into a caller's buffer; `ok` turns false on overflow.
+struct Writer {
+  std::uint8_t* p;
+  std::size_t cap;
+  std::size_t n = 0;
+  bool ok = true;
+  constexpr void byte(std::uint8_t b) {
+    if (n < cap)
+      p[n++] = b;
+    else
+      ok = false;
+  }
+  constexpr void operator()(const std::uint8_t& v) { byte(v); }
+  constexpr void operator()(const std::uint16_t& v) {
+    byte(static_cast<std::uint8_t>(v));
+    byte(static_cast<std::uint8_t>(v >> 8));
+  }
+  constexpr void operator()(const std::uint32_t& v) {
+    for (int s = 0; s < 32; s += 8) byte(static_cast<std::uint8_t>(v >> s));
+  }
+  constexpr void operator()(const float& v) { (*this)(std::bit_cast<std::uint32_t>(v)); }
+  template <typename T, std::size_t N> constexpr void operator()(const std::array<T, N>& a) {
+    for (const T& v : a) (*this)(v);
+  }
+};
+
+/// Reads fields little-endian; `ok` turns false when the bytes run out.
+struct Reader {
+  const std::uint8_t* p;
+  std::size_t len;
+  std::size_t n = 0;
+  bool ok = true;
+  constexpr std::uint8_t byte() {
+    if (n < len) return p[n++];
+    ok = false;
+    return 0;
+  }
+  constexpr void operator()(std::uint8_t& v) { v = byte(); }
+  constexpr void operator()(std::uint16_t& v) {
+    const std::uint8_t lo = byte();
+    v = static_cast<std::uint16_t>(lo | (byte() << 8));
+  }
+  constexpr void operator()(std::uint32_t& v) {
+    v = 0;
+    for (int s = 0; s < 32; s += 8) v |= static_cast<std::uint32_t>(byte()) << s;
+  }
+  constexpr void operator()(float& v) {
+    std::uint32_t bits = 0;
+    (*this)(bits);
+    v = std::bit_cast<float>(bits);
+  }
+  template <typename T, std::size_t N> constexpr void operator()(std::array<T, N>& a) {
+    for (T& v : a) (*this)(v);
+  }
+};
+
+/// Counts the bytes a message takes.
+struct Sizer {
+  std::size_t n = 0;
+  constexpr void operator()(const std::uint8_t&) { n += 1; }
+  constexpr void operator()(const std::uint16_t&) { n += 2; }
+  constexpr void operator()(const std::uint32_t&) { n += 4; }
+  constexpr void operator()(const float&) { n += 4; }
+  template <typename T, std::size_t N> constexpr void operator()(const std::array<T, N>& a) {
+    for (const T& v : a) (*this)(v);
+  }
+};
+
+// --- messages ----------------------------------------------------------------------------------------
+
+enum class FrameType : std::uint8_t {
+  // host -> target
+  config = 0x01, // controller and parameters; answered by ack
+  sample = 0x02, // one control instant: ADC counts and the outer loop's values; answered by telemetry
+  fault = 0x03,  // inject the parameter fault of the parameter-uncertainty scenario; answered by ack
+  query = 0x04,  // ask for the counters; answered by stats
+  stop = 0x05,   // end the run: the target answers ack, then exits (semihosting) with code 0
+  // target -> host
+  hello = 0x80,     // sent once at boot
+  ack = 0x81,       // config, fault or stop done (or refused)
+  telemetry = 0x82, // the answer to a sample
+  stats = 0x83,     // the answer to a query
+  safe = 0x84,      // unsolicited: no valid sample for link_timeout_ms, the motor is off
+};
+
+/// Which controller runs on the target (pid-tuned is pid with other gains).
+enum class ControllerId : std::uint8_t { amlfc = 1, fuzzy = 2, pid = 3, afsmc = 4, lqr = 5 };
+
+/// The state the target reports. The safety supervisor (SPEC section 8) will refine `running`.
+enum class TargetState : std::uint8_t {
+  unconfigured = 0, // no valid config yet: samples are answered with the motor off
+  running = 1,      // configured, samples arriving
+  link_lost = 2,    // no valid sample for link_timeout_ms: motor off until the next sample
+};
+
+enum class AckResult : std::uint8_t { ok = 0, bad_config = 1, unknown_controller = 2, not_configured = 3 };
+
+/// Sample flag bits: the sensor's status line says the reading is not valid (the simulator's NaN
+/// fault); the target then treats the reading as non-finite.
+inline constexpr std::uint8_t kTiltInvalid = 0x01;
+inline constexpr std::uint8_t kGyroInvalid = 0x02;
+/// Config flag bits.
+inline constexpr std::uint8_t kPaperLiteral = 0x01;
+inline constexpr std::uint8_t kActiveCell = 0x02;
+
+struct HelloMsg {
+  static constexpr FrameType type = FrameType::hello;
+  std::uint8_t protocol = kVersion;
+  std::uint32_t cycle_hz = 0;       // rate of the counter behind TelemetryMsg::step_cycles
+  std::uint32_t cycle_overhead = 0; // counts of an empty measured region (subtract it)
+  std::uint32_t stack_bytes = 0;    // size of the stack region
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    v(s.protocol);
+    v(s.cycle_hz);
+    v(s.cycle_overhead);
+    v(s.stack_bytes);
+  }
+};
+
+struct ConfigMsg {
+  static constexpr FrameType type = FrameType::config;
+  std::uint8_t controller = static_cast<std::uint8_t>(ControllerId::amlfc);
+  std::uint8_t flags = 0;                    // kPaperLiteral, kActiveCell
+  std::uint16_t link_timeout_ms = 100;       // no valid sample for this long: motor off
+  float control_period_s = 0.005f;           // Ts: the PID's integral, AFSMC's adaptation
+  float tilt_lo_deg = -45, tilt_hi_deg = 45; // inclinometer ADC range [lo, hi)
+  float gyro_lo_dps = -300, gyro_hi_dps = 300;
+  std::uint8_t tilt_bits = 12, gyro_bits = 12;
+  float k_out = 1;     // duty = -k_out U (AMLFC, fuzzy, PID)
+  float supply_v = 24; // duty = -u_c / supply_v (AFSMC), and AFSMC's u_max
+  // AMLFC (the scenario's [controller] keys)
+  float tau_p_s = 0.1f, eta_m = 1, eta_v = 1, beta_init = 0.02f, beta_max = 0.2f, adj_deg = 0.1f;
+  // PID (the scenario's [pid] keys, or the tuned gains)
+  float kp = 0.2f, ki = 0.1f, kd = 0.2f, u_max = 1, i_limit = 10;
+  // LQR (designed on the host; units of core::LqrParams)
+  std::array<float, 4> lqr_k{};
+  float lqr_duty_limit = 1;
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    v(s.controller);
+    v(s.flags);
+    v(s.link_timeout_ms);
+    v(s.control_period_s);
+    v(s.tilt_lo_deg);
+    v(s.tilt_hi_deg);
+    v(s.gyro_lo_dps);
+    v(s.gyro_hi_dps);
+    v(s.tilt_bits);
+    v(s.gyro_bits);
+    v(s.k_out);
+    v(s.supply_v);
+    v(s.tau_p_s);
+    v(s.eta_m);
+    v(s.eta_v);
+    v(s.beta_init);
+    v(s.beta_max);
+    v(s.adj_deg);
+    v(s.kp);
+    v(s.ki);
+    v(s.kd);
+    v(s.u_max);
+    v(s.i_limit);
+    v(s.lqr_k);
+    v(s.lqr_duty_limit);
+  }
+};
+
+/// One control instant. The counts are what the board's ADC gives after Algorithm 1's averaging;
+/// the rest is what the host's outer position loop and the wheel encoder know.
+struct SampleMsg {
+  static constexpr FrameType type = FrameType::sample;
+  std::uint16_t tilt_counts = 0;
+  std::uint16_t gyro_counts = 0;
+  std::uint8_t flags = 0;   // kTiltInvalid, kGyroInvalid
+  float ref_deg = 0;        // theta_ref
+  float ref_rate_dps = 0;   // theta'_ref
+  float ref_accel_dps2 = 0; // theta''_ref
+  float y_err_m = 0;        // y - y_target
+  float v_mps = 0;          // y'
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    v(s.tilt_counts);
+    v(s.gyro_counts);
+    v(s.flags);
+    v(s.ref_deg);
+    v(s.ref_rate_dps);
+    v(s.ref_accel_dps2);
+    v(s.y_err_m);
+    v(s.v_mps);
+  }
+};
+
+/// The answer to a sample (type telemetry), or the unsolicited safe-state report (type safe).
+struct TelemetryMsg {
+  static constexpr FrameType type = FrameType::telemetry;
+  std::uint16_t sample_seq = 0;          // the sample this answers (the last one, for a safe report)
+  std::uint8_t pwm_reg = 0;              // Algorithm 2's 8-bit register, 0..255
+  std::uint8_t forward = 1;              // direction line: 1 drives the wheel forward
+  std::uint8_t status = 0;               // core::Status of the controller's output (0: ok)
+  std::uint8_t state = 0;                // TargetState
+  float u = 0;                           // the controller's output (U, volts for AFSMC, duty for LQR)
+  float duty_cmd = 0;                    // the duty before Algorithm 2
+  float p_e = 0, beta_m = 0, beta_v = 0; // AMLFC's propagation error (deg) and rates
+  std::array<float, 5> e_mean{}, e_width{}, de_mean{}, de_width{}; // the fuzzy sets now
+  std::uint32_t step_cycles = 0; // counter ticks the control step took (HelloMsg::cycle_hz)
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    v(s.sample_seq);
+    v(s.pwm_reg);
+    v(s.forward);
+    v(s.status);
+    v(s.state);
+    v(s.u);
+    v(s.duty_cmd);
+    v(s.p_e);
+    v(s.beta_m);
+    v(s.beta_v);
+    v(s.e_mean);
+    v(s.e_width);
+    v(s.de_mean);
+    v(s.de_width);
+    v(s.step_cycles);
+  }
+};
+
+struct AckMsg {
+  static constexpr FrameType type = FrameType::ack;
+  std::uint16_t request_seq = 0;
+  std::uint8_t request_type = 0;
+  std::uint8_t result = 0; // AckResult
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    v(s.request_seq);
+    v(s.request_type);
+    v(s.result);
+  }
+};
+
+/// What the target's side of the link has seen, and what the target costs.
+struct StatsMsg {
+  static constexpr FrameType type = FrameType::stats;
+  std::uint32_t frames_ok = 0;     // frames with a good CRC
+  std::uint32_t bad_crc = 0;       // CRC mismatch
+  std::uint32_t bad_header = 0;    // wrong version, unknown type or wrong length for the type
+  std::uint32_t skipped_bytes = 0; // bytes outside any frame while hunting for a sync pair
+  std::uint32_t lost = 0;          // samples missing in seq gaps
+  std::uint32_t replays = 0;       // a sample with the last seq again (answered again, not stepped)
+  std::uint32_t stale = 0;         // a sample older than the last one (dropped)
+  std::uint32_t timeouts = 0;      // times the link watchdog switched the motor off
+  std::uint32_t steps = 0;         // control steps run
+  std::uint32_t unconfigured = 0;  // samples refused before a valid config
+  std::uint32_t max_step_cycles = 0;
+  std::uint32_t stack_used_bytes = 0; // high-water mark of the painted stack
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    v(s.frames_ok);
+    v(s.bad_crc);
+    v(s.bad_header);
+    v(s.skipped_bytes);
+    v(s.lost);
+    v(s.replays);
+    v(s.stale);
+    v(s.timeouts);
+    v(s.steps);
+    v(s.unconfigured);
+    v(s.max_step_cycles);
+    v(s.stack_used_bytes);
+  }
+};
+
+/// Requests without a payload.
+template <FrameType Type> struct EmptyMsg {
+  static constexpr FrameType type = Type;
+  template <typename S, typename V> static constexpr void visit(S&, V&) {}
+};
+using FaultMsg = EmptyMsg<FrameType::fault>;
+using QueryMsg = EmptyMsg<FrameType::query>;
+using StopMsg = EmptyMsg<FrameType::stop>;
+
+/// Bytes of a message's payload.
+template <typename Msg> constexpr std::size_t payload_size() {
+  Msg m{};
+  Sizer s;
+  Msg::visit(m, s);
+  return s.n;
+}
+
+/// The one payload length of each frame type; -1 for a type this version does not know.
+constexpr int payload_length(std::uint8_t type) {
+  switch (static_cast<FrameType>(type)) {
+  case FrameType::config: return static_cast<int>(payload_size<ConfigMsg>());
+  case FrameType::sample: return static_cast<int>(payload_size<SampleMsg>());
+  case FrameType::fault:
+  case FrameType::query:
+  case FrameType::stop: return 0;
+  case FrameType::hello: return static_cast<int>(payload_size<HelloMsg>());
+  case FrameType::ack: return static_cast<int>(payload_size<AckMsg>());
+  case FrameType::telemetry:
+  case FrameType::safe: return static_cast<int>(payload_size<TelemetryMsg>());
+  case FrameType::stats: return static_cast<int>(payload_size<StatsMsg>());
+  }
+  return -1;
+}
+
+inline constexpr std::size_t kMaxPayload = payload_size<TelemetryMsg>() > payload_size<ConfigMsg>()
+                                               ? payload_size<TelemetryMsg>()
+                                               : payload_size<ConfigMsg>();
+static_assert(kMaxPayload <= 255, "the length field is one byte");
+static_assert(payload_size<StatsMsg>() <= kMaxPayload && payload_size<SampleMsg>() <= kMaxPayload);
+inline constexpr std::size_t kMaxFrame = kHeaderBytes + kMaxPayload + kCrcBytes;
+
+// --- frames ----------------------------------------------------------------------------------------
+
+/// A decoded frame; `payload` points into the decoder's buffer and is valid during the callback.
+struct Frame {
+  FrameType type;
+  std::uint16_t seq;
+  std::span<const std::uint8_t> payload;
+};
+
+/// Encodes `msg` as a frame of type `type` (default: the message's own) with sequence number
+/// `seq` into `out`. Returns the frame's length in bytes, or 0 if `out` is too small.
+template <typename Msg>
+constexpr std::size_t encode(const Msg& msg, std::uint16_t seq, std::span<std::uint8_t> out,
+                             FrameType type = Msg::type) {
+  constexpr std::size_t len = payload_size<Msg>();
+  const std::size_t total = kHeaderBytes + len + kCrcBytes;
+  if (out.size() < total) return 0;
+  Writer w{out.data(), out.size()};
+  w(kSync0);
+  w(kSync1);
+  w(kVersion);
+  w(static_cast<std::uint8_t>(type));
+  w(static_cast<std::uint8_t>(len));
+  w(seq);
+  Msg::visit(msg, w);
+  w(crc16(out.subspan(2, w.n - 2)));
+  return w.ok ? w.n : 0;
+}
+
+/// Decodes a payload into `msg`; false unless it is exactly the message's size.
+template <typename Msg> constexpr bool decode(std::span<const std::uint8_t> payload, Msg& msg) {
+  if (payload.size() != payload_size<Msg>()) return false;
+  Reader r{payload.data(), payload.size()};
+  Msg::visit(msg, r);
+  return r.ok && r.n == payload.size();
+}
+
+/// What the decoder rejected.
+struct DecoderCounters {
+  std::uint32_t frames_ok = 0;
+  std::uint32_t bad_crc = 0;
+  std::uint32_t bad_header = 0;
+  std::uint32_t skipped_bytes = 0;
+};
+
+/// A byte-stream decoder: push bytes as they arrive; each complete frame with a good CRC goes to
+/// the callback. Fixed buffer of one frame; no allocation.
+class Decoder {
+public:
+  /// Appends one byte; calls on_frame(const Frame&) for every frame it completes (more than one
+  /// is possible after an error, when the bytes already held contain a whole frame).
+  template <typename OnFrame> void push(std::uint8_t byte, OnFrame&& on_frame) {
+    if (n_ == buf_.size()) drop(1, true); // cannot happen: the header bounds the length
+    buf_[n_++] = byte;
+    scan(on_frame);
+  }
+  const DecoderCounters& counters() const { return c_; }
+  /// Bytes held while a frame is incomplete.
+  std::size_t pending() const { return n_; }
+  void reset() { n_ = 0; }
+
+private:
+  std::array<std::uint8_t, kMaxFrame> buf_{};
+  std::size_t n_ = 0;
+  DecoderCounters c_{};
+
+  void drop(std::size_t k, bool skipped) {
+    if (skipped) c_.skipped_bytes += static_cast<std::uint32_t>(k);
+    for (std::size_t i = k; i < n_; ++i) buf_[i - k] = buf_[i];
+    n_ -= k;
+  }
+
+  template <typename OnFrame> void scan(OnFrame& on_frame) {
+    while (n_ > 0) {
+      if (buf_[0] != kSync0 || (n_ >= 2 && buf_[1] != kSync1)) {
+        drop(1, true);
+        continue;
+      }
+      if (n_ < kHeaderBytes) return;
+      const int want = payload_length(buf_[3]);
+      if (buf_[2] != kVersion || want < 0 || buf_[4] != want) {
+        ++c_.bad_header;
+        drop(1, false); // hunt for a sync pair inside what is held
+        continue;
+      }
+      const std::size_t total = kHeaderBytes + static_cast<std::size_t>(want) + kCrcBytes;
+      if (n_ < total) return;
+      const std::uint16_t got = static_cast<std::uint16_t>(buf_[total - 2] | (buf_[total - 1] << 8));
+      if (crc16(std::span<const std::uint8_t>(buf_.data() + 2, total - 4)) != got) {
+        ++c_.bad_crc;
+        drop(1, false);
+        continue;
+      }
+      ++c_.frames_ok;
+      const Frame f{
+          static_cast<FrameType>(buf_[3]), static_cast<std::uint16_t>(buf_[5] | (buf_[6] << 8)),
+          std::span<const std::uint8_t>(buf_.data() + kHeaderBytes, static_cast<std::size_t>(want))};
+      on_frame(f);
+      drop(total, false);
+    }
+  }
+};
+
+// --- sequence numbers --------------------------------------------------------------------------------
+
+enum class SeqVerdict : std::uint8_t {
+  first,  // nothing seen before
+  next,   // last + 1
+  gap,    // last + 2 .. last + 32768: the frames in between were lost
+  replay, // the same seq as the last one
+  stale,  // older than the last one (serial-number arithmetic mod 2^16): out of order
+};
+
+/// Classifies each arriving seq against the last accepted one (RFC 1982 serial arithmetic on 16
+/// bits, so the wrap from 65535 to 0 is just `next`). Only first, next and gap move `last`.
+class SequenceTracker {
+public:
+  SeqVerdict check(std::uint16_t seq) {
+    if (!have_) {
+      have_ = true;
+      last_ = seq;
+      return SeqVerdict::first;
+    }
+    const std::uint16_t d = static_cast<std::uint16_t>(seq - last_);
+    if (d == 0) {
+      ++replays;
+      return SeqVerdict::replay;
+    }
+    if (d >= 0x8000u) {
+      ++stale;
+      return SeqVerdict::stale;
+    }
+    last_ = seq;
+    if (d == 1) return SeqVerdict::next;
+    lost += d - 1u;
+    return SeqVerdict::gap;
+  }
+  void reset() { have_ = false; }
+  std::uint16_t last() const { return last_; }
+  std::uint32_t lost = 0, replays = 0, stale = 0;
+
+private:
+  std::uint16_t last_ = 0;
+  bool have_ = false;
+};
+
+} // namespace amlfc::link
