@@ -1,0 +1,328 @@
+#pragma once
+/// The controller's side of the serial link: what the firmware does with each frame. The same
+/// code runs on the Cortex-M4F (firmware/) and, compiled for the host in float, as the host-only
+/// reference of processor-in-the-loop runs (src/pil/). Freestanding: no heap, no exceptions, no
+/// I/O, no virtual dispatch; the board is a template parameter.
+///
+///   TargetController<T>  the controllers of core/ behind one configure / step / fault interface:
+///                        ADC counts to units, e and de, the step, the output-to-duty mapping
+///                        and Algorithm 2's PWM register.
+///   Station<C, B>        the frame handler: decoding, sequence checks, replies, the link
+///                        watchdog that turns the motor off when samples stop arriving.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "amlfc/core/adc.hpp"
+#include "amlfc/core/afsmc.hpp"
+#include "amlfc/core/amlfc.hpp"
+#include "amlfc/core/lqr.hpp"
+#include "amlfc/core/pid.hpp"
+#include "amlfc/core/pwm.hpp"
+#include "amlfc/link/protocol.hpp"
+
+namespace amlfc::link {
+
+/// The controllers of core/ in precision T, configured from a ConfigMsg. Every controller's
+/// parameters and state live side by side (about 1.5 KB in float, no union: simpler, and within
+/// the 2 KB budget); only the configured one steps.
+template <typename T> class TargetController {
+public:
+  /// Takes a configuration; on anything but ok nothing changes (the previous one, if any, stays).
+  AckResult configure(const ConfigMsg& c) {
+    if (c.controller < static_cast<std::uint8_t>(ControllerId::amlfc) ||
+        c.controller > static_cast<std::uint8_t>(ControllerId::lqr))
+      return AckResult::unknown_controller;
+    const core::AdcRange<T> tilt{T(c.tilt_lo_deg), T(c.tilt_hi_deg), c.tilt_bits};
+    const core::AdcRange<T> gyro{T(c.gyro_lo_dps), T(c.gyro_hi_dps), c.gyro_bits};
+    auto amlfc = core::default_amlfc_params<T>();
+    amlfc.tau_p_s = T(c.tau_p_s);
+    amlfc.eta_m = T(c.eta_m);
+    amlfc.eta_v = T(c.eta_v);
+    amlfc.beta_init = T(c.beta_init);
+    amlfc.beta_max = T(c.beta_max);
+    amlfc.adj_deg = T(c.adj_deg);
+    amlfc.path = (c.flags & kActiveCell) ? core::Path::active_cell : core::Path::full_grid;
+    amlfc.paper_literal = (c.flags & kPaperLiteral) != 0;
+    const core::PidParams<T> pid{T(c.kp), T(c.ki), T(c.kd), T(c.u_max), T(c.i_limit)};
+    auto afsmc = core::default_afsmc_params<T>();
+    afsmc.u_max_v = T(c.supply_v); // the H-bridge's supply
+    core::LqrParams<T> lqr{};
+    bool lqr_ok = std::isfinite(c.lqr_duty_limit) && c.lqr_duty_limit > 0.0f && c.lqr_duty_limit <= 1.0f;
+    for (std::size_t i = 0; i < 4; ++i) {
+      lqr.k[i] = T(c.lqr_k[i]);
+      lqr_ok = lqr_ok && std::isfinite(c.lqr_k[i]);
+    }
+    lqr.duty_limit = T(c.lqr_duty_limit);
+    const bool ok = core::valid(tilt) && core::valid(gyro) && std::isfinite(c.control_period_s) &&
+                    c.control_period_s > 0.0f && std::isfinite(c.k_out) && std::isfinite(c.supply_v) &&
+                    c.supply_v > 0.0f && core::valid_params(amlfc) && core::valid_params(pid) &&
+                    core::valid_params(afsmc) && lqr_ok && c.link_timeout_ms > 0;
+    if (!ok) return AckResult::bad_config;
+    id_ = static_cast<ControllerId>(c.controller);
+    ts_s_ = T(c.control_period_s);
+    k_out_ = T(c.k_out);
+    supply_v_ = T(c.supply_v);
+    tilt_ = tilt;
+    gyro_ = gyro;
+    amlfc_p_ = amlfc;
+    amlfc_s_ = core::initial_state(amlfc_p_);
+    fuzzy_p_ = {amlfc.initial, amlfc.path};
+    pid_p_ = pid;
+    pid_s_ = {};
+    afsmc_p_ = afsmc;
+    afsmc_s_ = core::initial_state(afsmc_p_);
+    lqr_p_ = lqr;
+    configured_ = true;
+    return AckResult::ok;
+  }
+
+  bool configured() const { return configured_; }
+
+  /// One control step: counts to deg and deg/s (the board's ADC ranges), e = theta_ref - theta and
+  /// de = theta'_ref - theta' (SPEC section 2), the controller, duty and PWM. Fills every field of
+  /// `out` but the sequence numbers, the state and the cycle count.
+  void step(const SampleMsg& in, TelemetryMsg& out) {
+    constexpr T nan = std::numeric_limits<T>::quiet_NaN();
+    constexpr T deg_per_rad = T(180) / T(3.14159265358979323846);
+    const T theta_deg = (in.flags & kTiltInvalid) ? nan : core::to_units(tilt_, in.tilt_counts);
+    const T rate_dps = (in.flags & kGyroInvalid) ? nan : core::to_units(gyro_, in.gyro_counts);
+    const T e = T(in.ref_deg) - theta_deg, de = T(in.ref_rate_dps) - rate_dps;
+    const core::FuzzySystem<T, 5, 5>* sys = &fuzzy_p_.sys;
+    core::ControlOutput<T> u;
+    out.p_e = out.beta_m = out.beta_v = 0;
+    switch (id_) {
+    case ControllerId::amlfc: {
+      core::AmlfcTelemetry<T, 5, 5> tel;
+      u = core::step(amlfc_p_, amlfc_s_, e, de, &tel);
+      sys = &amlfc_s_.sys;
+      out.p_e = float(tel.p_e);
+      out.beta_m = float(amlfc_s_.beta_m);
+      out.beta_v = float(amlfc_s_.beta_v);
+      break;
+    }
+    case ControllerId::fuzzy: u = core::step(fuzzy_p_, fuzzy_s_, e, de); break;
+    case ControllerId::pid: u = core::step(pid_p_, pid_s_, e, de, ts_s_); break;
+    case ControllerId::afsmc:
+      u = core::step(afsmc_p_, afsmc_s_,
+                     core::AfsmcInput<T>{e, de, theta_deg, rate_dps, T(in.ref_accel_dps2)}, ts_s_);
+      break;
+    case ControllerId::lqr:
+      u = core::step(
+          lqr_p_, lqr_s_,
+          core::LqrInput<T>{theta_deg / deg_per_rad, rate_dps / deg_per_rad, T(in.y_err_m), T(in.v_mps)});
+      break;
+    }
+    // The output-to-duty mapping of each controller: -k_out U for the model-free ones (SPEC
+    // section 2), -u_c / supply for AFSMC's volts, LQR's duty as it is. Invalid output: motor off.
+    T duty = T(0);
+    if (u.valid()) {
+      if (id_ == ControllerId::afsmc)
+        duty = -u.u / supply_v_;
+      else if (id_ == ControllerId::lqr)
+        duty = u.u;
+      else
+        duty = -k_out_ * u.u;
+    }
+    // TODO(supervisor): include/amlfc/core/supervisor.hpp (SPEC section 8) is written in parallel
+    // and merged later. It goes here, in a few lines, with sup_p_ (SupervisorParams<T>, set in
+    // configure(); its keys become ConfigMsg fields, protocol version 2) and sup_s_ members:
+    //   core::SupervisorInput<T> si;
+    //   si.enable = true; si.dt_s = ts_s_; si.theta_deg = theta_deg; si.rate_dps = rate_dps;
+    //   si.tilt_counts = in.tilt_counts; si.gyro_counts = in.gyro_counts;
+    //   si.rider_present = (in.flags & kRiderPresent) != 0; // a new SampleMsg flag: the footpad
+    //   si.duty = duty; si.duty_valid = u.valid();
+    //   const auto so = core::step(sup_p_, sup_s_, si);
+    //   duty = so.duty;                                  // 0 in every state but RUNNING
+    //   out.state = static_cast<std::uint8_t>(so.state); // TargetState then carries its states
+    //   out.ref_offset_deg = so.theta_ref_offset_deg;    // pushback, for the host's outer loop
+    // The link watchdog (Station::poll) stays: it is what stops the motor when the link is gone.
+    const core::PwmCommand pwm = core::pwm_command(duty);
+    out.pwm_reg = pwm.reg;
+    out.forward = pwm.forward ? 1 : 0;
+    out.status = static_cast<std::uint8_t>(u.status);
+    out.u = float(u.u);
+    out.duty_cmd = float(duty);
+    for (std::size_t k = 0; k < 5; ++k) {
+      out.e_mean[k] = float(sys->e.mean[k]);
+      out.e_width[k] = float(sys->e.width[k]);
+      out.de_mean[k] = float(sys->de.mean[k]);
+      out.de_width[k] = float(sys->de.width[k]);
+    }
+  }
+
+  /// The parameter-uncertainty case (Fig. 16), as the host's runner does it: the NB set of E and
+  /// of DE get mean 0 and width 0; AMLFC repairs them at its next step, the fixed controller's
+  /// broken sets stop firing. No effect on the controllers without these sets.
+  void parameter_fault() {
+    if (id_ != ControllerId::amlfc && id_ != ControllerId::fuzzy) return;
+    auto& sys = id_ == ControllerId::amlfc ? amlfc_s_.sys : fuzzy_p_.sys;
+    sys.e.mean[0] = sys.e.width[0] = T(0);
+    sys.de.mean[0] = sys.de.width[0] = T(0);
+    if (id_ == ControllerId::fuzzy) core::disable_degenerate_sets(fuzzy_p_.sys);
+  }
+
+private:
+  ControllerId id_ = ControllerId::amlfc;
+  bool configured_ = false;
+  T ts_s_ = T(0.005), k_out_ = T(1), supply_v_ = T(24);
+  core::AdcRange<T> tilt_{T(-45), T(45), 12};
+  core::AdcRange<T> gyro_{T(-300), T(300), 12};
+  core::AmlfcParams<T> amlfc_p_ = core::default_amlfc_params<T>();
+  core::AmlfcState<T> amlfc_s_ = core::initial_state(core::default_amlfc_params<T>());
+  core::FuzzyParams<T> fuzzy_p_ = core::default_fuzzy_params<T>();
+  core::FuzzyState fuzzy_s_{};
+  core::PidParams<T> pid_p_{};
+  core::PidState<T> pid_s_{};
+  core::AfsmcParams<T> afsmc_p_ = core::default_afsmc_params<T>();
+  core::AfsmcState<T> afsmc_s_ = core::initial_state(core::default_afsmc_params<T>());
+  core::LqrParams<T> lqr_p_{};
+  core::LqrState lqr_s_{};
+};
+
+/// The frame handler. `Control` has configure / step / parameter_fault / configured as
+/// TargetController; `Board` provides
+///   void send(std::span<const std::uint8_t> frame);          // to the host
+///   template <class F> std::uint32_t measure(F&& f);          // runs f, returns counter ticks
+///   void drive(core::PwmCommand);                             // the H-bridge
+///   std::uint32_t stack_used_bytes();                         // painted-stack high-water mark
+/// Time comes in as milliseconds (any free-running count; differences wrap correctly).
+template <typename Control, typename Board> class Station {
+public:
+  Station(Control& control, Board& board) : control_(control), board_(board) {}
+
+  /// Announces the target: protocol version and what its counters mean.
+  void hello(const HelloMsg& h) { send(h); }
+
+  /// One received byte; whole frames are handled as they complete.
+  void receive(std::uint8_t byte, std::uint32_t now_ms) {
+    decoder_.push(byte, [&](const Frame& f) { handle(f, now_ms); });
+  }
+
+  /// The link watchdog, from the main loop: no valid sample for link_timeout_ms while running
+  /// switches the motor off and reports it once with a `safe` frame. The next valid sample
+  /// resumes control (the host decides whether to send one).
+  void poll(std::uint32_t now_ms) {
+    if (state_ != TargetState::running || now_ms - last_sample_ms_ <= timeout_ms_) return;
+    state_ = TargetState::link_lost;
+    motor_ = {};
+    board_.drive(motor_);
+    ++stats_.timeouts;
+    TelemetryMsg t{};
+    t.sample_seq = rx_seq_.last();
+    t.state = static_cast<std::uint8_t>(state_);
+    send(t, FrameType::safe);
+  }
+
+  bool stop_requested() const { return stop_; }
+  TargetState state() const { return state_; }
+  core::PwmCommand motor() const { return motor_; }
+  StatsMsg stats() const {
+    StatsMsg s = stats_;
+    const DecoderCounters& d = decoder_.counters();
+    s.frames_ok = d.frames_ok;
+    s.bad_crc = d.bad_crc;
+    s.bad_header = d.bad_header;
+    s.skipped_bytes = d.skipped_bytes;
+    s.lost = rx_seq_.lost;
+    s.replays = rx_seq_.replays;
+    s.stale = rx_seq_.stale;
+    s.stack_used_bytes = board_.stack_used_bytes();
+    return s;
+  }
+
+private:
+  Control& control_;
+  Board& board_;
+  Decoder decoder_;
+  SequenceTracker rx_seq_; // the host's samples
+  std::uint16_t tx_seq_ = 0;
+  TargetState state_ = TargetState::unconfigured;
+  std::uint32_t last_sample_ms_ = 0;
+  std::uint32_t timeout_ms_ = 100;
+  core::PwmCommand motor_{};
+  StatsMsg stats_{};
+  std::array<std::uint8_t, kMaxFrame> tx_{};   // the frame being sent
+  std::array<std::uint8_t, kMaxFrame> last_{}; // the last telemetry frame, resent on a replay
+  std::size_t last_len_ = 0;
+  bool stop_ = false;
+
+  template <typename Msg> std::size_t send(const Msg& m, FrameType type = Msg::type) {
+    const std::size_t n = encode(m, tx_seq_++, std::span<std::uint8_t>(tx_), type);
+    board_.send(std::span<const std::uint8_t>(tx_.data(), n));
+    return n;
+  }
+
+  void ack(const Frame& f, AckResult r) {
+    send(AckMsg{f.seq, static_cast<std::uint8_t>(f.type), static_cast<std::uint8_t>(r)});
+  }
+
+  void handle(const Frame& f, std::uint32_t now_ms) {
+    switch (f.type) {
+    case FrameType::config: {
+      ConfigMsg c{};
+      if (!decode(f.payload, c)) return;
+      const AckResult r = control_.configure(c);
+      if (r == AckResult::ok) {
+        timeout_ms_ = c.link_timeout_ms;
+        rx_seq_.reset(); // a new run numbers its samples afresh
+        last_len_ = 0;
+        state_ = TargetState::running;
+        last_sample_ms_ = now_ms;
+        stats_.steps = stats_.max_step_cycles = 0;
+      }
+      ack(f, r);
+      return;
+    }
+    case FrameType::sample: on_sample(f, now_ms); return;
+    case FrameType::fault:
+      control_.parameter_fault();
+      ack(f, control_.configured() ? AckResult::ok : AckResult::not_configured);
+      return;
+    case FrameType::query: send(stats()); return;
+    case FrameType::stop:
+      motor_ = {};
+      board_.drive(motor_);
+      stop_ = true;
+      ack(f, AckResult::ok);
+      return;
+    default: return; // a frame only the target sends: ignore it
+    }
+  }
+
+  void on_sample(const Frame& f, std::uint32_t now_ms) {
+    SampleMsg in{};
+    if (!decode(f.payload, in)) return;
+    if (!control_.configured()) {
+      ++stats_.unconfigured;
+      TelemetryMsg t{};
+      t.sample_seq = f.seq;
+      t.status = static_cast<std::uint8_t>(core::Status::bad_parameters);
+      send(t);
+      return;
+    }
+    switch (rx_seq_.check(f.seq)) {
+    case SeqVerdict::replay: // the host did not get our answer: the same answer again, no new step
+      if (last_len_ > 0) board_.send(std::span<const std::uint8_t>(last_.data(), last_len_));
+      return;
+    case SeqVerdict::stale: return; // older than what was already acted on
+    default: break;                 // first, next, or a gap (counted): act on the newest
+    }
+    last_sample_ms_ = now_ms;
+    state_ = TargetState::running;
+    TelemetryMsg t{};
+    t.sample_seq = f.seq;
+    t.step_cycles = board_.measure([&] { control_.step(in, t); });
+    t.state = static_cast<std::uint8_t>(state_);
+    motor_ = {t.pwm_reg, t.forward != 0};
+    board_.drive(motor_);
+    ++stats_.steps;
+    if (t.step_cycles > stats_.max_step_cycles) stats_.max_step_cycles = t.step_cycles;
+    last_len_ = send(t);
+    for (std::size_t i = 0; i < last_len_; ++i) last_[i] = tx_[i];
+  }
+};
+
+} // namespace amlfc::link

@@ -1,0 +1,282 @@
+// The target's side of the link (link::Station with link::TargetController<float>), run on the
+// host: configuration, control steps, replays, stale and lost samples, the watchdog.
+#include "amlfc/link/target.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "amlfc/core/pwm.hpp"
+
+using namespace amlfc;
+using namespace amlfc::link;
+
+namespace {
+
+struct TestBoard {
+  std::vector<std::vector<std::uint8_t>> sent;
+  core::PwmCommand motor{};
+  int measured = 0;
+  void send(std::span<const std::uint8_t> f) { sent.emplace_back(f.begin(), f.end()); }
+  template <typename F> std::uint32_t measure(F&& f) {
+    ++measured;
+    f();
+    return 1234;
+  }
+  void drive(core::PwmCommand c) { motor = c; }
+  std::uint32_t stack_used_bytes() { return 77; }
+};
+
+struct Rig {
+  TestBoard board;
+  TargetController<float> control;
+  Station<TargetController<float>, TestBoard> station{control, board};
+  std::uint16_t seq = 0;
+  std::uint32_t now = 0;
+
+  template <typename Msg> void send(const Msg& m, std::uint16_t s) {
+    std::array<std::uint8_t, kMaxFrame> buf{};
+    const std::size_t n = encode(m, s, std::span<std::uint8_t>(buf));
+    for (std::size_t i = 0; i < n; ++i) station.receive(buf[i], now);
+  }
+  /// Decodes the i-th frame the target sent.
+  template <typename Msg> Msg reply(std::size_t i, FrameType expect = Msg::type) {
+    Decoder d;
+    Msg m{};
+    bool got = false;
+    for (const std::uint8_t b : board.sent.at(i))
+      d.push(b, [&](const Frame& f) {
+        EXPECT_EQ(f.type, expect);
+        got = decode(f.payload, m);
+      });
+    EXPECT_TRUE(got);
+    return m;
+  }
+  /// A sample with the vehicle tilted by theta counts from level and the given reference.
+  SampleMsg sample(int tilt_offset_counts, float ref_deg = 0) {
+    SampleMsg s{};
+    s.tilt_counts = static_cast<std::uint16_t>(2048 + tilt_offset_counts);
+    s.gyro_counts = 2048;
+    s.ref_deg = ref_deg;
+    return s;
+  }
+};
+
+ConfigMsg config(ControllerId id) {
+  ConfigMsg c{};
+  c.controller = static_cast<std::uint8_t>(id);
+  return c;
+}
+
+} // namespace
+
+TEST(TargetController, AmlfcStepMatchesTheCoreHeadersDirectly) {
+  // The firmware's step is counts -> units -> e, de -> core::step -> -k_out U -> Algorithm 2:
+  // nothing else. Recompute it here from the core headers alone.
+  TargetController<float> t;
+  ASSERT_EQ(t.configure(config(ControllerId::amlfc)), AckResult::ok);
+  auto p = core::default_amlfc_params<float>();
+  auto st = core::initial_state(p);
+  const core::AdcRange<float> tilt{-45.f, 45.f, 12}, gyro{-300.f, 300.f, 12};
+  for (int k = 0; k < 200; ++k) {
+    SampleMsg s{};
+    s.tilt_counts = static_cast<std::uint16_t>(2048 + (k % 37) - 18);
+    s.gyro_counts = static_cast<std::uint16_t>(2048 + (k % 11) - 5);
+    s.ref_deg = 0.01f * static_cast<float>(k % 7);
+    TelemetryMsg out{};
+    t.step(s, out);
+    const float e = s.ref_deg - core::to_units(tilt, s.tilt_counts);
+    const float de = s.ref_rate_dps - core::to_units(gyro, s.gyro_counts);
+    const auto u = core::step(p, st, e, de);
+    ASSERT_EQ(out.u, u.u) << k;
+    const auto pwm = core::pwm_command(-u.u);
+    ASSERT_EQ(out.pwm_reg, pwm.reg);
+    ASSERT_EQ(out.forward != 0, pwm.forward);
+    ASSERT_EQ(out.e_mean[1], st.sys.e.mean[1]);
+  }
+}
+
+TEST(TargetController, RefusesABadConfigurationAndKeepsThePreviousOne) {
+  TargetController<float> t;
+  EXPECT_FALSE(t.configured());
+  ConfigMsg c = config(ControllerId::pid);
+  c.controller = 9;
+  EXPECT_EQ(t.configure(c), AckResult::unknown_controller);
+  c = config(ControllerId::pid);
+  c.tilt_hi_deg = c.tilt_lo_deg; // empty ADC range
+  EXPECT_EQ(t.configure(c), AckResult::bad_config);
+  c = config(ControllerId::amlfc);
+  c.eta_m = 2.5f; // outside Theorem 1's (0, 2)
+  EXPECT_EQ(t.configure(c), AckResult::bad_config);
+  c = config(ControllerId::lqr);
+  c.lqr_k[0] = NAN;
+  EXPECT_EQ(t.configure(c), AckResult::bad_config);
+  EXPECT_FALSE(t.configured());
+  EXPECT_EQ(t.configure(config(ControllerId::pid)), AckResult::ok);
+  EXPECT_TRUE(t.configured());
+}
+
+TEST(TargetController, InvalidSensorFlagGivesMotorOffAndAnInvalidStatus) {
+  for (const auto id : {ControllerId::amlfc, ControllerId::fuzzy, ControllerId::pid, ControllerId::afsmc,
+                        ControllerId::lqr}) {
+    TargetController<float> t;
+    ASSERT_EQ(t.configure(config(id)), AckResult::ok);
+    SampleMsg s{};
+    s.tilt_counts = 2300; // far from level: a valid controller would drive hard
+    s.gyro_counts = 2048;
+    s.flags = kTiltInvalid;
+    TelemetryMsg out{};
+    t.step(s, out);
+    EXPECT_NE(out.status, static_cast<std::uint8_t>(core::Status::ok)) << static_cast<int>(id);
+    EXPECT_EQ(out.pwm_reg, 0) << static_cast<int>(id);
+    EXPECT_EQ(out.duty_cmd, 0.f);
+  }
+}
+
+TEST(TargetController, EveryControllerPushesBackAgainstALean) {
+  // Leaning forward (theta > 0, e < 0): every controller drives the wheel forward (duty > 0).
+  for (const auto id : {ControllerId::amlfc, ControllerId::fuzzy, ControllerId::pid, ControllerId::afsmc,
+                        ControllerId::lqr}) {
+    TargetController<float> t;
+    ConfigMsg c = config(id);
+    c.lqr_k = {-20.f, -2.f, -0.5f, -1.f}; // the sign of the nominal design's gains
+    ASSERT_EQ(t.configure(c), AckResult::ok);
+    SampleMsg s{};
+    s.tilt_counts = 2048 + 91; // +2 deg
+    s.gyro_counts = 2048;
+    TelemetryMsg out{};
+    t.step(s, out);
+    EXPECT_EQ(out.status, 0) << static_cast<int>(id);
+    EXPECT_GT(out.duty_cmd, 0.f) << static_cast<int>(id);
+    EXPECT_EQ(out.forward, 1) << static_cast<int>(id);
+    EXPECT_GT(out.pwm_reg, 0) << static_cast<int>(id);
+  }
+}
+
+TEST(TargetController, ParameterFaultIsRepairedByAmlfc) {
+  TargetController<float> t;
+  ASSERT_EQ(t.configure(config(ControllerId::amlfc)), AckResult::ok);
+  t.parameter_fault();
+  SampleMsg s{};
+  s.tilt_counts = 2048;
+  s.gyro_counts = 2048;
+  TelemetryMsg out{};
+  t.step(s, out);
+  EXPECT_EQ(out.status, 0);
+  EXPECT_LT(out.e_mean[0], out.e_mean[1]); // the invariants hold again
+  EXPECT_GT(out.e_width[0], 0.f);
+}
+
+TEST(Station, SaysHelloAndAcksAConfiguration) {
+  Rig r;
+  HelloMsg h{};
+  h.cycle_hz = 25'000'000;
+  r.station.hello(h);
+  EXPECT_EQ(r.reply<HelloMsg>(0).cycle_hz, 25'000'000u);
+  r.send(config(ControllerId::amlfc), 7);
+  const AckMsg a = r.reply<AckMsg>(1);
+  EXPECT_EQ(a.request_seq, 7);
+  EXPECT_EQ(a.request_type, static_cast<std::uint8_t>(FrameType::config));
+  EXPECT_EQ(a.result, static_cast<std::uint8_t>(AckResult::ok));
+  EXPECT_EQ(r.station.state(), TargetState::running);
+}
+
+TEST(Station, RefusesSamplesBeforeAConfigurationWithTheMotorOff) {
+  Rig r;
+  r.send(r.sample(200), 0);
+  const TelemetryMsg t = r.reply<TelemetryMsg>(0);
+  EXPECT_EQ(t.pwm_reg, 0);
+  EXPECT_EQ(t.state, static_cast<std::uint8_t>(TargetState::unconfigured));
+  EXPECT_NE(t.status, 0);
+  EXPECT_EQ(r.board.measured, 0); // no control step ran
+  EXPECT_EQ(r.station.stats().unconfigured, 1u);
+}
+
+TEST(Station, AnswersEachSampleWithTheStepAndItsCycleCount) {
+  Rig r;
+  r.send(config(ControllerId::pid), 0);
+  r.send(r.sample(91), 1);
+  const TelemetryMsg t = r.reply<TelemetryMsg>(1);
+  EXPECT_EQ(t.sample_seq, 1);
+  EXPECT_EQ(t.step_cycles, 1234u);
+  EXPECT_GT(t.pwm_reg, 0);
+  EXPECT_EQ(r.board.motor.reg, t.pwm_reg);
+  EXPECT_EQ(r.station.stats().steps, 1u);
+  EXPECT_EQ(r.station.stats().stack_used_bytes, 77u);
+}
+
+TEST(Station, AReplayIsAnsweredAgainWithoutASecondStep) {
+  Rig r;
+  r.send(config(ControllerId::pid), 0);
+  r.send(r.sample(91), 1);
+  r.send(r.sample(91), 1); // the host did not get the answer and sends the same sample again
+  ASSERT_EQ(r.board.sent.size(), 3u);
+  EXPECT_EQ(r.board.sent[2], r.board.sent[1]) << "the replay must get the identical answer";
+  EXPECT_EQ(r.board.measured, 1);
+  EXPECT_EQ(r.station.stats().replays, 1u);
+  EXPECT_EQ(r.station.stats().steps, 1u);
+}
+
+TEST(Station, StaleSamplesAreDroppedAndGapsCounted) {
+  Rig r;
+  r.send(config(ControllerId::pid), 0);
+  r.send(r.sample(10), 1);
+  r.send(r.sample(10), 5); // 2, 3, 4 lost
+  r.send(r.sample(10), 3); // arrives late: out of order
+  EXPECT_EQ(r.station.stats().lost, 3u);
+  EXPECT_EQ(r.station.stats().stale, 1u);
+  EXPECT_EQ(r.station.stats().steps, 2u);
+  EXPECT_EQ(r.board.sent.size(), 3u); // ack, and answers to 1 and 5 only
+}
+
+TEST(Station, CorruptFramesAreCountedAndIgnored) {
+  Rig r;
+  r.send(config(ControllerId::pid), 0);
+  std::array<std::uint8_t, kMaxFrame> buf{};
+  const std::size_t n = encode(r.sample(91), 1, std::span<std::uint8_t>(buf));
+  buf[10] ^= 0x04;
+  for (std::size_t i = 0; i < n; ++i) r.station.receive(buf[i], 0);
+  EXPECT_EQ(r.station.stats().bad_crc, 1u);
+  EXPECT_EQ(r.station.stats().steps, 0u);
+  EXPECT_EQ(r.board.sent.size(), 1u); // only the ack
+}
+
+TEST(Station, WatchdogTurnsTheMotorOffWhenSamplesStop) {
+  Rig r;
+  ConfigMsg c = config(ControllerId::pid);
+  c.link_timeout_ms = 100;
+  r.send(c, 0);
+  r.now = 1000;
+  r.send(r.sample(91), 1);
+  ASSERT_GT(r.board.motor.reg, 0);
+  r.station.poll(1100); // exactly the timeout: still running
+  EXPECT_EQ(r.station.state(), TargetState::running);
+  EXPECT_GT(r.board.motor.reg, 0);
+  r.station.poll(1101);
+  EXPECT_EQ(r.station.state(), TargetState::link_lost);
+  EXPECT_EQ(r.board.motor.reg, 0);
+  EXPECT_EQ(r.station.motor().reg, 0);
+  const TelemetryMsg safe = r.reply<TelemetryMsg>(2, FrameType::safe);
+  EXPECT_EQ(safe.pwm_reg, 0);
+  EXPECT_EQ(safe.state, static_cast<std::uint8_t>(TargetState::link_lost));
+  EXPECT_EQ(safe.sample_seq, 1);
+  r.station.poll(5000); // reported once, not again
+  EXPECT_EQ(r.board.sent.size(), 3u);
+  EXPECT_EQ(r.station.stats().timeouts, 1u);
+  // The next sample resumes control.
+  r.now = 5000;
+  r.send(r.sample(91), 2);
+  EXPECT_EQ(r.station.state(), TargetState::running);
+  EXPECT_GT(r.board.motor.reg, 0);
+}
+
+TEST(Station, StopAcknowledgesAndTurnsTheMotorOff) {
+  Rig r;
+  r.send(config(ControllerId::pid), 0);
+  r.send(r.sample(91), 1);
+  r.send(StopMsg{}, 2);
+  EXPECT_TRUE(r.station.stop_requested());
+  EXPECT_EQ(r.board.motor.reg, 0);
+  EXPECT_EQ(r.reply<AckMsg>(2).request_type, static_cast<std::uint8_t>(FrameType::stop));
+}
