@@ -55,6 +55,27 @@ add_executable(amlfc ${AMLFC_APP_SOURCES})
 target_link_libraries(amlfc PRIVATE amlfc_host CLI11::CLI11)
 target_compile_options(amlfc PRIVATE ${AMLFC_WARNINGS})
 
+# --- firmware: the Cortex-M4F image for QEMU's mps2-an386 (SPEC section 10) ------------------
+# Built as a separate CMake project with the cross toolchain file, whenever the host builds.
+find_program(AMLFC_ARM_GXX arm-none-eabi-g++)
+option(AMLFC_BUILD_FIRMWARE "Build the Cortex-M4F image (needs Debian's gcc-arm-none-eabi)" ON)
+set(AMLFC_FIRMWARE_IMAGE "")
+if(AMLFC_BUILD_FIRMWARE AND AMLFC_ARM_GXX)
+  include(ExternalProject)
+  ExternalProject_Add(firmware
+    SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/firmware
+    BINARY_DIR ${CMAKE_CURRENT_BINARY_DIR}/firmware
+    CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_CURRENT_SOURCE_DIR}/firmware/cmake/arm-none-eabi.cmake
+               -DCMAKE_BUILD_TYPE=Release
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON)
+  set(AMLFC_FIRMWARE_IMAGE ${CMAKE_CURRENT_BINARY_DIR}/firmware/amlfc_fw.elf)
+elseif(AMLFC_BUILD_FIRMWARE)
+  message(WARNING "arm-none-eabi-g++ not found: no firmware image, `amlfc pil` will say so (make deps installs it)")
+endif()
+# `amlfc pil` finds the image here unless told otherwise (--image, $AMLFC_FIRMWARE).
+target_compile_definitions(amlfc PRIVATE AMLFC_FIRMWARE_IMAGE="${AMLFC_FIRMWARE_IMAGE}")
+
 # fuzzylite (Debian libfuzzylite-dev) is the oracle of the tests and the benchmarks only.
 find_path(FUZZYLITE_INCLUDE_DIR fl/Headers.h)
 find_library(FUZZYLITE_LIBRARY NAMES fuzzylite)

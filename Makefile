@@ -6,11 +6,12 @@ BENCH_BUILD ?= build-bench
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 AMLFC      := $(BUILD)/amlfc
 
-# What the build, the tests (fuzzylite as oracle, the Cortex-M4F compile check) and the
-# benchmarks need, by Debian package name.
+# What the build, the tests (fuzzylite as oracle, the Cortex-M4F image and its run in QEMU) and
+# the benchmarks need, by Debian package name.
 DEB_PACKAGES := cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
                 libfuzzylite-dev libtomlplusplus-dev libeigen3-dev nlohmann-json3-dev \
-                gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+                gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib \
+                qemu-system-arm
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

@@ -1,0 +1,38 @@
+# The Cortex-M4F image for QEMU's mps2-an386 (SPEC section 10). Configure with the toolchain file:
+#   cmake -S firmware -B build/firmware -DCMAKE_TOOLCHAIN_FILE=firmware/cmake/arm-none-eabi.cmake
+# The host build (../CMakeLists.txt) does this itself when arm-none-eabi-g++ is installed.
+cmake_minimum_required(VERSION 3.25)
+project(amlfc_firmware LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O2, measured (docs/PERFORMANCE.md): control code 14.7 KB and 3589 instructions per AMLFC step;
+# -O3 or -O2 -fpeel-loops reach about 2760 instructions but 23-39 KB, -Os 11.6 KB and 4307.
+set(AMLFC_FW_OPT "-O2" CACHE STRING "Optimisation of the image")
+set(CMAKE_CXX_FLAGS_RELEASE "${AMLFC_FW_OPT}")
+
+set(LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+add_executable(amlfc_fw src/startup.cpp src/board.cpp src/control.cpp src/main.cpp)
+set_target_properties(amlfc_fw PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${LINKER_SCRIPT})
+target_include_directories(amlfc_fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+# The core's freestanding rules (STYLE.md), and -ffp-contract=off: GCC would otherwise fuse
+# a*b+c into the FPU's VFMA, which rounds once where the host (x86-64 without FMA) rounds twice,
+# and the float results of target and host would part for no reason but that.
+target_compile_options(amlfc_fw PRIVATE
+  -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -fno-math-errno
+  -ffp-contract=off -ffunction-sections -fdata-sections
+  -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion -Wfloat-conversion -Werror)
+# Own startup (no crt0), newlib's libm for expf, libc only for what GCC may call (memcpy,
+# memset); no heap and no system calls (nothing provides _sbrk or _write).
+target_link_options(amlfc_fw PRIVATE
+  -T ${LINKER_SCRIPT} -nostartfiles -nostdlib -Wl,--gc-sections -Wl,-Map=$<TARGET_FILE_DIR:amlfc_fw>/amlfc_fw.map
+  -Wl,--no-warn-rwx-segments)
+target_link_libraries(amlfc_fw PRIVATE -Wl,--start-group m c_nano gcc -Wl,--end-group)
+
+if(AMLFC_ARM_SIZE)
+  add_custom_command(TARGET amlfc_fw POST_BUILD COMMAND ${AMLFC_ARM_SIZE} $<TARGET_FILE:amlfc_fw>)
+endif()
