@@ -174,7 +174,7 @@ const char* to_string(ControllerKind k) {
   return "?";
 }
 
-RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
+RunResult run(const Scenario& s, ControllerKind kind, bool record_samples, RemoteController* remote) {
   RunResult res{s.name, to_string(kind), {}, {}};
   Metrics& m = res.metrics;
   // Independent, reproducible streams: same seed, same run, whatever is recorded.
@@ -206,7 +206,8 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
     for (std::size_t i = 0; i < s.events.size(); ++i) { // one-shot events
       const Event& e = s.events[i];
       if (fired[i] || t < e.t_s) continue;
-      if (e.type == EventType::parameter_fault) controller.parameter_fault();
+      if (e.type == EventType::parameter_fault)
+        remote ? remote->parameter_fault() : controller.parameter_fault();
       if (e.type == EventType::rider_mass) wip.rider_mass_kg = e.rider_mass_kg;
       fired[i] = true;
     }
@@ -228,11 +229,20 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
       const double ref_accel = control_samples == 0 ? 0 : (ref_rate - ref_rate_prev) / ts;
       ref_rate_prev = ref_rate;
       Sample row{};
-      const auto out = controller.step(
-          {e, de, reading.theta_deg, reading.rate_dps, ref_accel, x.y_m - y_target, x.v_mps}, row);
+      core::ControlOutput<double> out;
+      if (remote) { // the controller is elsewhere: it gets the counts and sends back the PWM register
+        const RemoteOutput r =
+            remote->step({t, raw, reading, ref, ref_rate, ref_accel, x.y_m - y_target, x.v_mps}, row);
+        out = {r.u, r.valid ? core::Status::ok : core::Status::non_finite_output};
+        duty_cmd = r.duty_cmd;
+        in.duty = core::duty_from_pwm<double>(r.pwm);
+      } else {
+        out = controller.step(
+            {e, de, reading.theta_deg, reading.rate_dps, ref_accel, x.y_m - y_target, x.v_mps}, row);
+        duty_cmd = out.valid() ? controller.duty(out.u, s) : 0.0;           // never a non-finite duty
+        in.duty = core::duty_from_pwm<double>(core::pwm_command(duty_cmd)); // Algorithm 2
+      }
       if (!out.valid()) ++m.invalid_outputs;
-      duty_cmd = out.valid() ? controller.duty(out.u, s) : 0.0;           // never a non-finite duty
-      in.duty = core::duty_from_pwm<double>(core::pwm_command(duty_cmd)); // Algorithm 2
       const double theta_deg = x.theta_rad * kDegPerRad;
       if (rmse_n < rmse_cap) {
         sum_e2 += (ref - theta_deg) * (ref - theta_deg); // eq. 23 on the true angle error

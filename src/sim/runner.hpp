@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "amlfc/core/pwm.hpp"
 #include "sim/scenario.hpp"
 
 namespace amlfc::sim {
@@ -44,7 +45,39 @@ struct RunResult {
   std::vector<Sample> samples; // filled when asked for
 };
 
-RunResult run(const Scenario& s, ControllerKind controller, bool record_samples);
+/// What a controller outside the simulator gets at a control instant: the firmware over the
+/// serial link (processor-in-the-loop, src/pil/), or the same code compiled for the host. It
+/// converts the counts and forms e and de itself; the host supplies the outer loop's values.
+struct RemoteInput {
+  double t_s;
+  RawReading raw;  // ADC counts after Algorithm 1 (and a dropout fault)
+  Reading reading; // the host's own conversion after every sensor fault (NaN, stuck, offset)
+  double ref_deg, ref_rate_dps, ref_accel_dps2; // theta_ref and its first two derivatives
+  double y_err_m, v_mps;                        // y - y_target and y' (wheel encoder)
+};
+
+/// What it answers: the H-bridge command, and the values the CSV records.
+struct RemoteOutput {
+  core::PwmCommand pwm; // Algorithm 2's register and direction, applied as they are
+  bool valid = false;   // the controller's output was valid (else pwm is 0)
+  double u = 0;         // the controller's output
+  double duty_cmd = 0;  // the duty before Algorithm 2
+};
+
+/// A controller behind an interface, for run() below. step() fills the sample's controller
+/// columns (sets, rates, p_e) and may throw (a broken link) to abort the run.
+class RemoteController {
+public:
+  virtual ~RemoteController() = default;
+  virtual RemoteOutput step(const RemoteInput& in, Sample& row) = 0;
+  /// The parameter-uncertainty event (see the runner's own controllers).
+  virtual void parameter_fault() = 0;
+};
+
+/// `remote`, when given, replaces the runner's own controller of kind `controller` (which then
+/// only names the run); everything else, the plant, sensors, noise and metrics, is the same.
+RunResult run(const Scenario& s, ControllerKind controller, bool record_samples,
+              RemoteController* remote = nullptr);
 
 /// The CSV of a run: one header line (names carry units), one row per control sample.
 std::string to_csv(const RunResult& r);
