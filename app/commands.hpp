@@ -13,5 +13,6 @@ void add_run_command(CLI::App& root);
 void add_compare_command(CLI::App& root);
 void add_tune_command(CLI::App& root);
 void add_design_command(CLI::App& root);
+void add_pil_command(CLI::App& root);
 
 } // namespace amlfc::app

@@ -1,0 +1,190 @@
+// amlfc pil: the scenario's plant on the host against the firmware in QEMU (processor-in-the-loop),
+// compared with the same target code run on the host in float; --report: what the image costs.
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "io/io.hpp"
+#include "pil/pil.hpp"
+#include "sim/runner.hpp"
+#include "sim/scenario.hpp"
+
+#ifndef AMLFC_FIRMWARE_IMAGE
+#define AMLFC_FIRMWARE_IMAGE ""
+#endif
+
+namespace amlfc::app {
+namespace {
+
+constexpr double kTargetDeltaRmseDeg = 1e-3; // the bound on |RMSE PIL - RMSE host float|
+
+std::string default_image() {
+  if (const char* env = std::getenv("AMLFC_FIRMWARE"); env && *env) return env;
+  return AMLFC_FIRMWARE_IMAGE;
+}
+
+nlohmann::json delta_json(const pil::RunDelta& d) {
+  return {{"delta_rmse_deg", d.delta_rmse_deg},         {"max_delta_duty", d.max_delta_duty},
+          {"max_delta_duty_cmd", d.max_delta_duty_cmd}, {"max_delta_theta_deg", d.max_delta_theta_deg},
+          {"differing_pwm_samples", d.differing_pwm},   {"samples", d.samples}};
+}
+
+nlohmann::json pil_json(const pil::PilResult& r) {
+  const auto& t = r.target_stats;
+  const auto& h = r.host_counters;
+  return {{"vs_host_float", delta_json(r.vs_float)},
+          {"vs_host_double", delta_json(r.vs_double)},
+          {"rmse_host_float_deg", r.host_float.metrics.rmse_deg},
+          {"rmse_host_double_deg", r.host_double.metrics.rmse_deg},
+          {"target_met", r.vs_float.delta_rmse_deg <= kTargetDeltaRmseDeg},
+          {"instructions_per_step", {{"mean", r.cost.mean}, {"min", r.cost.min}, {"max", r.cost.max}}},
+          {"target",
+           {{"frames_ok", t.frames_ok},
+            {"bad_crc", t.bad_crc},
+            {"bad_header", t.bad_header},
+            {"skipped_bytes", t.skipped_bytes},
+            {"lost", t.lost},
+            {"replays", t.replays},
+            {"stale", t.stale},
+            {"timeouts", t.timeouts},
+            {"steps", t.steps},
+            {"stack_used_bytes", t.stack_used_bytes},
+            {"stack_bytes", r.hello.stack_bytes}}},
+          {"host",
+           {{"frames_ok", h.decoder.frames_ok},
+            {"bad_crc", h.decoder.bad_crc},
+            {"bad_header", h.decoder.bad_header},
+            {"lost", h.lost},
+            {"replays", h.replays},
+            {"resent", h.resent},
+            {"safe_frames", h.safe_frames}}},
+          {"qemu_exit", r.qemu_exit},
+          {"wall_s", r.pil_wall_s}};
+}
+
+void print_text(const pil::PilResult& r) {
+  std::printf("%s\n", sim::summary_line(r.pil).c_str());
+  const auto& f = r.vs_float;
+  const auto& d = r.vs_double;
+  std::printf("pil vs host float:  dRMSE %.3g deg (target <= %.0e: %s), max |d duty| %.3g, max |d duty_cmd| "
+              "%.3g, %ld of %ld PWM commands differ\n",
+              f.delta_rmse_deg, kTargetDeltaRmseDeg,
+              f.delta_rmse_deg <= kTargetDeltaRmseDeg ? "met" : "MISSED", f.max_delta_duty,
+              f.max_delta_duty_cmd, f.differing_pwm, f.samples);
+  std::printf(
+      "pil vs host double: dRMSE %.3g deg, max |d duty| %.3g, max |d duty_cmd| %.3g, %ld of %ld differ "
+      "(host double RMSE %.4f deg)\n",
+      d.delta_rmse_deg, d.max_delta_duty, d.max_delta_duty_cmd, d.differing_pwm, d.samples,
+      r.host_double.metrics.rmse_deg);
+  const auto& t = r.target_stats;
+  const auto& h = r.host_counters;
+  std::printf("link: target got %u frames (%u bad CRC, %u bad header, %u lost, %u replayed, %u stale, %u "
+              "watchdog timeouts); host got %u (%u bad CRC, %u resent)\n",
+              t.frames_ok, t.bad_crc, t.bad_header, t.lost, t.replays, t.stale, t.timeouts,
+              h.decoder.frames_ok, h.decoder.bad_crc, h.resent);
+  std::printf("target: %u steps, %.0f instructions per step (min %.0f, max %.0f), stack %u of %u bytes; "
+              "PIL wall time %.1f s\n",
+              t.steps, r.cost.mean, r.cost.min, r.cost.max, t.stack_used_bytes, r.hello.stack_bytes,
+              r.pil_wall_s);
+}
+
+void print_report(const std::string& image, const sim::Scenario& scenario, const pil::PilOptions& o) {
+  const pil::ImageSize z = pil::measure_image(image);
+  std::printf("image %s\n", image.c_str());
+  std::printf("| | flash (bytes) | RAM (bytes) |\n|---|---:|---:|\n");
+  std::printf("| control code (control.cpp + libm) | %llu | %llu |\n",
+              static_cast<unsigned long long>(z.control_flash()),
+              static_cast<unsigned long long>(z.control_ram()));
+  std::printf("| the rest (startup, board, link, libc, libgcc) | %llu | %llu |\n",
+              static_cast<unsigned long long>(z.flash() - z.control_flash()),
+              static_cast<unsigned long long>(z.data + z.bss - z.control_ram()));
+  std::printf("| stack (reserved) | | %llu |\n", static_cast<unsigned long long>(z.stack));
+  std::printf("| total | %llu | %llu |\n", static_cast<unsigned long long>(z.flash()),
+              static_cast<unsigned long long>(z.ram()));
+  std::printf("control code: %s 16 KB flash, %s 2 KB RAM\n", z.control_flash() <= 16384 ? "within" : "OVER",
+              z.control_ram() <= 2048 ? "within" : "OVER");
+  std::printf("heap: %s\n", z.heap_symbols.empty()
+                                ? "none (no heap section; malloc, free and _sbrk are not linked)"
+                                : ("LINKED: " + z.heap_symbols.front()).c_str());
+  std::printf("\ninstructions per control step (%s, %.0f s, -icount shift=%d):\n", scenario.name.c_str(),
+              scenario.run.duration_s, o.qemu.icount_shift);
+  std::printf("| controller | mean | min | max | stack used (bytes) | dRMSE vs host float (deg) |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|\n");
+  for (const char* name : {"amlfc", "fuzzy", "pid", "afsmc", "lqr"}) {
+    const auto r = pil::run_pil(scenario, sim::parse_controller(name), o);
+    std::printf("| %s | %.0f | %.0f | %.0f | %u | %.3g |\n", name, r.cost.mean, r.cost.min, r.cost.max,
+                r.target_stats.stack_used_bytes, r.vs_float.delta_rmse_deg);
+    std::fflush(stdout);
+  }
+}
+
+} // namespace
+
+void add_pil_command(CLI::App& root) {
+  struct Opts {
+    std::string scenario = "balance", controller = "amlfc", out, image = default_image(),
+                qemu = "qemu-system-arm";
+    std::vector<std::string> sets;
+    bool json = false, report = false;
+    double timeout_s = 2;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = root.add_subcommand(
+      "pil",
+      "Processor-in-the-loop: the scenario's plant on the host against the firmware in QEMU (mps2-an386,\n"
+      "Cortex-M4F, float), in lock-step over the serial link. Prints the run's summary (as `amlfc run`)\n"
+      "and how it differs from the same target code run on the host in float (dRMSE target <= 1e-3 deg)\n"
+      "and from the host's double controllers. Exit code 1 if the target is missed.");
+  cmd->add_option("--scenario", o->scenario, "A built-in scenario name or a .toml file")
+      ->type_name("NAME|FILE")
+      ->capture_default_str();
+  cmd->add_option("--controller", o->controller, "amlfc, fuzzy, pid, pid-tuned, afsmc or lqr")
+      ->type_name("NAME")
+      ->capture_default_str();
+  cmd->add_option("--set", o->sets, "Override a scenario key (repeatable), as for `amlfc run`")
+      ->type_name("KEY=VALUE");
+  cmd->add_option("--out", o->out, "Write the PIL run's CSV (the columns of `amlfc run`)")->type_name("FILE");
+  cmd->add_flag("--json", o->json, "Print the metrics as JSON (the object of `amlfc run` plus \"pil\")");
+  cmd->add_flag(
+      "--report", o->report,
+      "Print what the image costs: flash and RAM (control code and the rest), heap, and instructions\n"
+      "and stack per control step of every controller on the scenario");
+  cmd->add_option("--image", o->image, "The firmware ELF (default: the build's, or $AMLFC_FIRMWARE)")
+      ->type_name("FILE")
+      ->capture_default_str();
+  cmd->add_option("--qemu", o->qemu, "qemu-system-arm to run")->type_name("PROGRAM")->capture_default_str();
+  cmd->add_option("--timeout", o->timeout_s, "Seconds to wait for each answer of the target [s]")
+      ->check(CLI::Range(0.05, 60.0))
+      ->capture_default_str();
+  cmd->callback([o] {
+    const auto kind = sim::parse_controller(o->controller);
+    auto scenario = sim::load_scenario(o->scenario);
+    for (const auto& s : o->sets) sim::apply_override(scenario, s);
+    pil::PilOptions opts;
+    opts.qemu.qemu = o->qemu;
+    opts.qemu.image = o->image;
+    opts.link.reply_timeout_s = o->timeout_s;
+    if (o->report) {
+      print_report(o->image, scenario, opts);
+      return;
+    }
+    const pil::PilResult r = pil::run_pil(scenario, kind, opts);
+    if (!o->out.empty()) io::write_atomic(o->out, sim::to_csv(r.pil));
+    if (o->json) {
+      auto j = nlohmann::json::parse(sim::to_json(r.pil));
+      j["pil"] = pil_json(r);
+      std::printf("%s\n", j.dump().c_str());
+    } else {
+      print_text(r);
+    }
+    std::fflush(stdout);
+    if (r.vs_float.delta_rmse_deg > kTargetDeltaRmseDeg) std::exit(1);
+  });
+}
+
+} // namespace amlfc::app

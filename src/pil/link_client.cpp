@@ -1,0 +1,395 @@
+// The host's end of the serial link: LocalTarget, QemuTarget and LinkClient (see link_client.hpp).
+#include "pil/link_client.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "amlfc/core/adc.hpp"
+
+extern char** environ;
+
+namespace amlfc::pil {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+} // namespace
+
+// --- LocalTarget -------------------------------------------------------------------------------------
+
+LocalTarget::LocalTarget() {
+  link::HelloMsg h{};
+  h.cycle_hz = 0; // no cycle counter here
+  station_.hello(h);
+}
+
+void LocalTarget::write(std::span<const std::uint8_t> bytes) {
+  for (const std::uint8_t b : bytes) station_.receive(b, now_ms_);
+}
+
+std::size_t LocalTarget::read(std::span<std::uint8_t> buf, double) {
+  std::size_t n = 0;
+  while (n < buf.size() && !out_.empty()) {
+    buf[n++] = out_.front();
+    out_.pop_front();
+  }
+  return n;
+}
+
+void LocalTarget::advance_ms(std::uint32_t ms) {
+  now_ms_ += ms;
+  station_.poll(now_ms_);
+}
+
+link::StatsMsg LocalTarget::stats() const { return station_.stats(); }
+
+// --- QemuTarget --------------------------------------------------------------------------------------
+
+std::string find_program(const std::string& name) {
+  if (name.empty()) return "";
+  if (name.find('/') != std::string::npos) return access(name.c_str(), X_OK) == 0 ? name : "";
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const std::string p = (dir.empty() ? "." : dir) + "/" + name;
+    if (access(p.c_str(), X_OK) == 0) return p;
+  }
+  return "";
+}
+
+QemuTarget::QemuTarget(const QemuOptions& o) : o_(o) {
+  const std::string qemu = find_program(o.qemu);
+  if (qemu.empty())
+    throw LinkError("'" + o.qemu +
+                    "' not found: processor-in-the-loop runs need QEMU for Arm (Debian package "
+                    "qemu-system-arm; `make deps` installs it), or name it with --qemu");
+  std::error_code ec;
+  if (o.image.empty() || !std::filesystem::is_regular_file(o.image, ec))
+    throw LinkError("firmware image '" + o.image +
+                    "' not found: build it with `cmake --build build` (needs gcc-arm-none-eabi; "
+                    "`make deps` installs it), or name it with --image");
+  int sv[2];
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
+    throw LinkError(std::string("socketpair: ") + std::strerror(errno));
+  char log_template[] = "/tmp/amlfc_qemu_XXXXXX";
+  const int log_fd = mkstemp(log_template);
+  if (log_fd < 0) {
+    close(sv[0]);
+    close(sv[1]);
+    throw LinkError(std::string("cannot create QEMU's log file: ") + std::strerror(errno));
+  }
+  log_ = log_template;
+  std::vector<std::string> args = {qemu,
+                                   "-M",
+                                   "mps2-an386",
+                                   "-cpu",
+                                   "cortex-m4",
+                                   "-display",
+                                   "none",
+                                   "-monitor",
+                                   "none",
+                                   "-semihosting-config",
+                                   "enable=on,target=native",
+                                   "-serial",
+                                   "stdio",
+                                   "-kernel",
+                                   o.image};
+  if (o.icount_shift >= 0) {
+    args.push_back("-icount");
+    args.push_back("shift=" + std::to_string(o.icount_shift));
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, sv[1], 0);
+  posix_spawn_file_actions_adddup2(&fa, sv[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, log_fd, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, qemu.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(sv[1]);
+  close(log_fd);
+  if (rc != 0) {
+    close(sv[0]);
+    std::filesystem::remove(log_, ec);
+    throw LinkError("cannot start " + qemu + ": " + std::strerror(rc));
+  }
+  pid_ = pid;
+  fd_ = sv[0];
+}
+
+QemuTarget::~QemuTarget() {
+  if (fd_ >= 0) close(fd_);
+  reap(1.0, true);
+  std::error_code ec;
+  if (!log_.empty()) std::filesystem::remove(log_, ec);
+}
+
+void QemuTarget::reap(double timeout_s, bool kill_if_running) {
+  if (pid_ < 0) return;
+  const auto t0 = Clock::now();
+  for (;;) {
+    int st = 0;
+    const pid_t r = waitpid(pid_, &st, WNOHANG);
+    if (r == pid_ || (r < 0 && errno != EINTR)) {
+      status_ = r == pid_ ? st : -1;
+      pid_ = -1;
+      return;
+    }
+    if (seconds_since(t0) >= timeout_s) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!kill_if_running) return;
+  kill(pid_, SIGTERM);
+  const auto t1 = Clock::now();
+  while (seconds_since(t1) < 1.0) {
+    int st = 0;
+    if (waitpid(pid_, &st, WNOHANG) == pid_) {
+      status_ = -1; // killed: not its own exit
+      pid_ = -1;
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid_, SIGKILL);
+  int st = 0;
+  waitpid(pid_, &st, 0);
+  status_ = -1;
+  pid_ = -1;
+}
+
+int QemuTarget::finish(double timeout_s) {
+  reap(timeout_s, true);
+  return status_ >= 0 && WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
+}
+
+void QemuTarget::write(std::span<const std::uint8_t> bytes) {
+  std::size_t n = 0;
+  while (n < bytes.size()) {
+    const ssize_t w = send(fd_, bytes.data() + n, bytes.size() - n, MSG_NOSIGNAL);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0)
+      throw LinkError("QEMU's serial port is closed (" + std::string(std::strerror(errno)) + ")" +
+                      diagnostics());
+    n += static_cast<std::size_t>(w);
+  }
+}
+
+std::size_t QemuTarget::read(std::span<std::uint8_t> buf, double timeout_s) {
+  pollfd p{fd_, POLLIN, 0};
+  const int ms = static_cast<int>(std::ceil(std::max(0.0, timeout_s) * 1000));
+  int r;
+  do r = poll(&p, 1, ms);
+  while (r < 0 && errno == EINTR);
+  if (r == 0) return 0;
+  const ssize_t n = recv(fd_, buf.data(), buf.size(), 0);
+  if (n > 0) return static_cast<std::size_t>(n);
+  throw LinkError("QEMU closed the serial port" + diagnostics());
+}
+
+std::string QemuTarget::diagnostics() {
+  std::string s;
+  if (pid_ >= 0) {
+    int st = 0;
+    if (waitpid(pid_, &st, WNOHANG) == pid_) {
+      status_ = st;
+      pid_ = -1;
+    }
+  }
+  if (pid_ < 0 && status_ >= 0) {
+    if (WIFEXITED(status_))
+      s += "; QEMU exited with code " + std::to_string(WEXITSTATUS(status_));
+    else if (WIFSIGNALED(status_))
+      s += "; QEMU was killed by signal " + std::to_string(WTERMSIG(status_));
+  }
+  std::ifstream in(log_);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string err = text.str();
+  if (err.size() > 2000) err = "..." + err.substr(err.size() - 2000);
+  while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+  if (!err.empty()) s += "; its output: " + err;
+  return s;
+}
+
+// --- LinkClient --------------------------------------------------------------------------------------
+
+LinkClient::LinkClient(Transport& t, const Options& o) : t_(t), o_(o) {}
+
+const LinkClient::Counters& LinkClient::counters() const {
+  c_.decoder = decoder_.counters();
+  c_.lost = rx_seq_.lost;
+  c_.replays = rx_seq_.replays;
+  c_.stale = rx_seq_.stale;
+  return c_;
+}
+
+void LinkClient::fail(const std::string& what) { throw LinkError(what + t_.diagnostics()); }
+
+template <typename Msg> std::uint16_t LinkClient::send(const Msg& m) {
+  std::array<std::uint8_t, link::kMaxFrame> buf{};
+  const std::uint16_t seq = tx_seq_++;
+  const std::size_t n = link::encode(m, seq, std::span<std::uint8_t>(buf));
+  t_.write(std::span<const std::uint8_t>(buf.data(), n));
+  return seq;
+}
+
+void LinkClient::pump(double timeout_s) {
+  std::array<std::uint8_t, 512> buf{};
+  const std::size_t n = t_.read(buf, timeout_s);
+  for (std::size_t i = 0; i < n; ++i)
+    decoder_.push(buf[i], [&](const link::Frame& f) {
+      rx_seq_.check(f.seq);
+      inbox_.push_back({f.type, f.seq, std::vector<std::uint8_t>(f.payload.begin(), f.payload.end())});
+    });
+}
+
+template <typename Accept> bool LinkClient::await(link::FrameType type, double timeout_s, Accept&& accept) {
+  const auto t0 = Clock::now();
+  for (;;) {
+    while (!inbox_.empty()) {
+      Received r = std::move(inbox_.front());
+      inbox_.pop_front();
+      if (r.type == link::FrameType::safe) ++c_.safe_frames;
+      if (r.type == type && accept(std::span<const std::uint8_t>(r.payload))) return true;
+      if (r.type != link::FrameType::safe && r.type != link::FrameType::hello) ++c_.unexpected;
+    }
+    const double left = timeout_s - seconds_since(t0);
+    if (left <= 0) return false;
+    pump(left);
+  }
+}
+
+const link::HelloMsg& LinkClient::wait_hello() {
+  if (have_hello_) return hello_;
+  const bool ok = await(link::FrameType::hello, o_.boot_timeout_s,
+                        [&](std::span<const std::uint8_t> p) { return link::decode(p, hello_); });
+  if (!ok)
+    fail("the target did not say hello within " + std::to_string(o_.boot_timeout_s).substr(0, 4) +
+         " s (is the image an amlfc firmware for mps2-an386?)");
+  if (hello_.protocol != link::kVersion)
+    fail("the target speaks protocol version " + std::to_string(hello_.protocol) + ", this host " +
+         std::to_string(link::kVersion));
+  have_hello_ = true;
+  return hello_;
+}
+
+void LinkClient::configure(const link::ConfigMsg& c) {
+  const std::uint16_t seq = send(c);
+  link::AckMsg ack{};
+  const bool ok = await(link::FrameType::ack, o_.reply_timeout_s, [&](std::span<const std::uint8_t> p) {
+    return link::decode(p, ack) && ack.request_seq == seq;
+  });
+  if (!ok) fail("the target did not answer the configuration");
+  if (ack.result != static_cast<std::uint8_t>(link::AckResult::ok))
+    fail("the target refused the configuration (result " + std::to_string(ack.result) + ")");
+  config_ = c;
+}
+
+sim::RemoteOutput LinkClient::step(const sim::RemoteInput& in, sim::Sample& row) {
+  link::SampleMsg m{};
+  m.tilt_counts = in.raw.tilt_counts;
+  m.gyro_counts = in.raw.gyro_counts;
+  // The link carries counts. A fault the simulator applies in units (stuck, offset) is sent as
+  // the counts that read nearest to the faulted value (exact for a stuck reading, within half an
+  // LSB for an offset); a NaN reading as the sensor's invalid flag.
+  const core::AdcRange<double> tilt{config_.tilt_lo_deg, config_.tilt_hi_deg, config_.tilt_bits};
+  const core::AdcRange<double> gyro{config_.gyro_lo_dps, config_.gyro_hi_dps, config_.gyro_bits};
+  if (!std::isfinite(in.reading.theta_deg))
+    m.flags |= link::kTiltInvalid;
+  else if (in.reading.theta_deg != core::to_units(tilt, m.tilt_counts))
+    m.tilt_counts = core::quantise(tilt, in.reading.theta_deg).counts;
+  if (!std::isfinite(in.reading.rate_dps))
+    m.flags |= link::kGyroInvalid;
+  else if (in.reading.rate_dps != core::to_units(gyro, m.gyro_counts))
+    m.gyro_counts = core::quantise(gyro, in.reading.rate_dps).counts;
+  m.ref_deg = static_cast<float>(in.ref_deg);
+  m.ref_rate_dps = static_cast<float>(in.ref_rate_dps);
+  m.ref_accel_dps2 = static_cast<float>(in.ref_accel_dps2);
+  m.y_err_m = static_cast<float>(in.y_err_m);
+  m.v_mps = static_cast<float>(in.v_mps);
+
+  // Resent with the same seq after a timeout: the target answers a replay with its previous
+  // answer and does not step twice.
+  std::array<std::uint8_t, link::kMaxFrame> buf{};
+  const std::uint16_t seq = tx_seq_++;
+  const std::size_t n = link::encode(m, seq, std::span<std::uint8_t>(buf));
+  link::TelemetryMsg tel{};
+  bool ok = false;
+  for (int attempt = 0; attempt <= o_.retries && !ok; ++attempt) {
+    if (attempt > 0) ++c_.resent;
+    t_.write(std::span<const std::uint8_t>(buf.data(), n));
+    ok = await(link::FrameType::telemetry, o_.reply_timeout_s, [&](std::span<const std::uint8_t> p) {
+      return link::decode(p, tel) && tel.sample_seq == seq;
+    });
+  }
+  if (!ok)
+    fail("no answer from the target to the sample at t = " + std::to_string(in.t_s) + " s after " +
+         std::to_string(o_.retries + 1) + " tries of " + std::to_string(o_.reply_timeout_s).substr(0, 4) +
+         " s");
+  last_ = tel;
+  cycles_.push_back(tel.step_cycles);
+  for (std::size_t k = 0; k < 5; ++k) {
+    row.e_mean[k] = tel.e_mean[k];
+    row.e_width[k] = tel.e_width[k];
+    row.de_mean[k] = tel.de_mean[k];
+    row.de_width[k] = tel.de_width[k];
+  }
+  row.beta_m = tel.beta_m;
+  row.beta_v = tel.beta_v;
+  row.p_e = tel.p_e;
+  sim::RemoteOutput out;
+  out.pwm = {tel.pwm_reg, tel.forward != 0};
+  out.valid = tel.status == static_cast<std::uint8_t>(core::Status::ok);
+  out.u = tel.u;
+  out.duty_cmd = tel.duty_cmd;
+  return out;
+}
+
+void LinkClient::parameter_fault() {
+  const std::uint16_t seq = send(link::FaultMsg{});
+  link::AckMsg ack{};
+  if (!await(link::FrameType::ack, o_.reply_timeout_s,
+             [&](std::span<const std::uint8_t> p) { return link::decode(p, ack) && ack.request_seq == seq; }))
+    fail("the target did not acknowledge the parameter fault");
+}
+
+link::StatsMsg LinkClient::query_stats() {
+  send(link::QueryMsg{});
+  link::StatsMsg s{};
+  if (!await(link::FrameType::stats, o_.reply_timeout_s,
+             [&](std::span<const std::uint8_t> p) { return link::decode(p, s); }))
+    fail("the target did not answer the query for its counters");
+  return s;
+}
+
+bool LinkClient::stop() {
+  const std::uint16_t seq = send(link::StopMsg{});
+  link::AckMsg ack{};
+  return await(link::FrameType::ack, o_.reply_timeout_s, [&](std::span<const std::uint8_t> p) {
+    return link::decode(p, ack) && ack.request_seq == seq;
+  });
+}
+
+} // namespace amlfc::pil

@@ -1,0 +1,228 @@
+// Processor-in-the-loop runs and the image's cost (see pil.hpp).
+#include "pil/pil.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "design/lqr_design.hpp"
+#include "sim/tune.hpp"
+
+extern char** environ;
+
+namespace amlfc::pil {
+namespace {
+
+link::ControllerId controller_id(sim::ControllerKind k) {
+  switch (k) {
+  case sim::ControllerKind::amlfc: return link::ControllerId::amlfc;
+  case sim::ControllerKind::fuzzy: return link::ControllerId::fuzzy;
+  case sim::ControllerKind::pid:
+  case sim::ControllerKind::pid_tuned: return link::ControllerId::pid;
+  case sim::ControllerKind::afsmc: return link::ControllerId::afsmc;
+  case sim::ControllerKind::lqr: return link::ControllerId::lqr;
+  }
+  return link::ControllerId::amlfc;
+}
+
+float f(double v) { return static_cast<float>(v); }
+
+/// Runs a program and returns its standard output; throws LinkError if it cannot run or fails.
+std::string capture(const std::vector<std::string>& args) {
+  int fds[2];
+  if (pipe(fds) != 0) throw LinkError(std::string("pipe: ") + std::strerror(errno));
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+  posix_spawn_file_actions_addclose(&fa, fds[0]);
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, a[0].c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(fds[1]);
+  if (rc != 0) {
+    close(fds[0]);
+    throw LinkError("cannot run " + a[0] + ": " + std::strerror(rc));
+  }
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) != 0;) {
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  close(fds[0]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) throw LinkError(a[0] + " failed on " + a.back());
+  return out;
+}
+
+std::string tool(const char* name) {
+  const std::string p = find_program(name);
+  if (p.empty())
+    throw LinkError(std::string(name) + " not found: install Debian's binutils-arm-none-eabi (`make deps`)");
+  return p;
+}
+
+} // namespace
+
+link::ConfigMsg make_config(const sim::Scenario& s, sim::ControllerKind kind) {
+  link::ConfigMsg c{};
+  c.controller = static_cast<std::uint8_t>(controller_id(kind));
+  c.flags = static_cast<std::uint8_t>((s.amlfc.paper_literal ? link::kPaperLiteral : 0) |
+                                      (s.amlfc.path == core::Path::active_cell ? link::kActiveCell : 0));
+  c.link_timeout_ms = 100; // 20 control periods without a sample: motor off
+  c.control_period_s = f(s.run.control_period_s);
+  c.tilt_lo_deg = f(-s.sensors.inclinometer_range_deg);
+  c.tilt_hi_deg = f(s.sensors.inclinometer_range_deg);
+  c.gyro_lo_dps = f(-s.sensors.gyro_range_dps);
+  c.gyro_hi_dps = f(s.sensors.gyro_range_dps);
+  c.tilt_bits = c.gyro_bits = static_cast<std::uint8_t>(s.sensors.adc_bits);
+  c.k_out = f(s.drive.k_out);
+  c.supply_v = f(s.wip.supply_v);
+  c.tau_p_s = f(s.amlfc.tau_p_s);
+  c.eta_m = f(s.amlfc.eta_m);
+  c.eta_v = f(s.amlfc.eta_v);
+  c.beta_init = f(s.amlfc.beta_init);
+  c.beta_max = f(s.amlfc.beta_max);
+  c.adj_deg = f(s.amlfc.adj_deg);
+  const core::PidParams<double> pid =
+      kind == sim::ControllerKind::pid_tuned ? sim::tuned_pid_params() : s.pid;
+  c.kp = f(pid.kp);
+  c.ki = f(pid.ki);
+  c.kd = f(pid.kd);
+  c.u_max = f(pid.u_max);
+  c.i_limit = f(pid.i_limit);
+  if (kind == sim::ControllerKind::lqr) { // the runner's nominal design: default vehicle, 100 kg rider
+    const auto lqr = design::lqr_params(design::design_lqr(sim::WipParams{}, s.run.control_period_s));
+    for (std::size_t i = 0; i < 4; ++i) c.lqr_k[i] = f(lqr.k[i]);
+    c.lqr_duty_limit = f(lqr.duty_limit);
+  }
+  return c;
+}
+
+RunDelta compare_runs(const sim::RunResult& a, const sim::RunResult& b) {
+  RunDelta d;
+  d.delta_rmse_deg = std::abs(a.metrics.rmse_deg - b.metrics.rmse_deg);
+  const std::size_t n = std::min(a.samples.size(), b.samples.size());
+  d.samples = static_cast<long>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const sim::Sample &x = a.samples[i], &y = b.samples[i];
+    d.max_delta_duty = std::max(d.max_delta_duty, std::abs(x.duty - y.duty));
+    d.max_delta_duty_cmd = std::max(d.max_delta_duty_cmd, std::abs(x.duty_cmd - y.duty_cmd));
+    d.max_delta_theta_deg = std::max(d.max_delta_theta_deg, std::abs(x.theta_deg - y.theta_deg));
+    if (x.duty != y.duty) ++d.differing_pwm;
+  }
+  return d;
+}
+
+StepCost step_cost(const std::vector<std::uint32_t>& cycles, const link::HelloMsg& hello, int icount_shift) {
+  StepCost c;
+  if (cycles.empty() || hello.cycle_hz == 0 || icount_shift < 0) return c;
+  // ticks x (1e9 / cycle_hz) ns per tick / 2^shift ns per instruction.
+  const double per_tick = 1e9 / hello.cycle_hz / std::ldexp(1.0, icount_shift);
+  double sum = 0;
+  c.min = INFINITY;
+  for (const std::uint32_t t : cycles) {
+    const double n = std::round((static_cast<double>(t) - hello.cycle_overhead) * per_tick);
+    sum += n;
+    c.min = std::min(c.min, n);
+    c.max = std::max(c.max, n);
+  }
+  c.steps = static_cast<long>(cycles.size());
+  c.mean = sum / static_cast<double>(cycles.size());
+  return c;
+}
+
+PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o) {
+  PilResult r;
+  const link::ConfigMsg config = make_config(s, kind);
+  r.host_double = sim::run(s, kind, true);
+  {
+    LocalTarget local;
+    LinkClient client(local, o.link);
+    client.wait_hello();
+    client.configure(config);
+    r.host_float = sim::run(s, kind, true, &client);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  QemuTarget qemu(o.qemu);
+  LinkClient client(qemu, o.link);
+  r.hello = client.wait_hello();
+  client.configure(config);
+  r.pil = sim::run(s, kind, true, &client);
+  r.target_stats = client.query_stats();
+  r.host_counters = client.counters();
+  r.cost = step_cost(client.step_cycles(), r.hello, o.qemu.icount_shift);
+  client.stop();
+  r.qemu_exit = qemu.finish(5.0);
+  r.pil_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.vs_float = compare_runs(r.pil, r.host_float);
+  r.vs_double = compare_runs(r.pil, r.host_double);
+  return r;
+}
+
+ImageSize measure_image(const std::string& image) {
+  std::error_code ec;
+  if (image.empty() || !std::filesystem::is_regular_file(image, ec))
+    throw LinkError("firmware image '" + image +
+                    "' not found: build it with `cmake --build build`, or name it "
+                    "with --image");
+  ImageSize z;
+  // size -A: one line per section, "name size address".
+  std::istringstream sections(capture({tool("arm-none-eabi-size"), "-A", image}));
+  for (std::string line; std::getline(sections, line);) {
+    std::istringstream l(line);
+    std::string name;
+    std::uint64_t size = 0, addr = 0;
+    if (!(l >> name >> size >> addr)) continue;
+    if (name == ".text")
+      z.text = size;
+    else if (name == ".ARM.exidx" || name == ".rodata")
+      z.rodata_exidx += size;
+    else if (name == ".data")
+      z.data = size;
+    else if (name == ".bss")
+      z.bss = size;
+    else if (name == ".stack")
+      z.stack = size;
+  }
+  std::map<std::string, std::uint64_t> sym;
+  std::istringstream symbols(capture({tool("arm-none-eabi-nm"), image}));
+  for (std::string line; std::getline(symbols, line);) {
+    std::istringstream l(line);
+    std::string addr, type, name;
+    if (!(l >> addr >> type >> name)) continue;
+    sym[name] = std::stoull(addr, nullptr, 16);
+    for (const char* h : {"malloc", "free", "calloc", "realloc", "_sbrk", "_sbrk_r", "_malloc_r", "_free_r"})
+      if (name == h) z.heap_symbols.push_back(name);
+  }
+  auto span = [&](const char* part) {
+    const std::string b = std::string("__control_") + part + "_start",
+                      e = std::string("__control_") + part + "_end";
+    if (!sym.count(b) || !sym.count(e))
+      throw LinkError(image + " has no " + b + " symbol: not an amlfc image");
+    return sym[e] - sym[b];
+  };
+  z.control_text = span("text");
+  z.control_data = span("data");
+  z.control_bss = span("bss");
+  return z;
+}
+
+} // namespace amlfc::pil

@@ -1,0 +1,218 @@
+// The firmware image in QEMU (mps2-an386): one processor-in-the-loop scenario against the host
+// plant, the link's error handling on the real target, and what the image costs.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "pil/link_client.hpp"
+#include "pil/pil.hpp"
+#include "sim/scenario.hpp"
+
+#ifndef AMLFC_FIRMWARE_IMAGE
+#define AMLFC_FIRMWARE_IMAGE ""
+#endif
+
+using namespace amlfc;
+using namespace amlfc::pil;
+
+namespace {
+
+bool have_target() {
+  return !find_program("qemu-system-arm").empty() && std::string(AMLFC_FIRMWARE_IMAGE) != "";
+}
+
+QemuOptions options() {
+  QemuOptions o;
+  o.image = AMLFC_FIRMWARE_IMAGE;
+  return o;
+}
+
+#define REQUIRE_TARGET()                                                                                     \
+  if (!have_target())                                                                                        \
+  GTEST_SKIP() << "qemu-system-arm or the firmware image is missing (make deps installs both)"
+
+/// Raw frames to the firmware, answers decoded.
+struct Raw {
+  QemuTarget q{options()};
+  link::Decoder d;
+  std::vector<std::pair<link::FrameType, std::vector<std::uint8_t>>> got;
+
+  void put(const std::vector<std::uint8_t>& bytes) { q.write(bytes); }
+  template <typename Msg> std::vector<std::uint8_t> frame(const Msg& m, std::uint16_t seq) {
+    std::vector<std::uint8_t> b(link::kMaxFrame);
+    b.resize(link::encode(m, seq, std::span<std::uint8_t>(b)));
+    return b;
+  }
+  /// Reads until a frame of `type` arrives (true) or timeout_s passes.
+  bool wait(link::FrameType type, double timeout_s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (;;) {
+      for (std::size_t i = 0; i < got.size(); ++i)
+        if (got[i].first == type) return true;
+      const double left =
+          timeout_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (left <= 0) return false;
+      std::array<std::uint8_t, 256> buf{};
+      const std::size_t n = q.read(buf, left);
+      for (std::size_t i = 0; i < n; ++i)
+        d.push(buf[i], [&](const link::Frame& f) {
+          got.emplace_back(f.type, std::vector<std::uint8_t>(f.payload.begin(), f.payload.end()));
+        });
+    }
+  }
+  template <typename Msg> Msg take(link::FrameType type) {
+    Msg m{};
+    for (std::size_t i = 0; i < got.size(); ++i)
+      if (got[i].first == type) {
+        EXPECT_TRUE(link::decode(std::span<const std::uint8_t>(got[i].second), m));
+        got.erase(got.begin() + static_cast<long>(i));
+        return m;
+      }
+    ADD_FAILURE() << "no frame of type " << static_cast<int>(type);
+    return m;
+  }
+};
+
+} // namespace
+
+TEST(Pil, BalanceForTwentySecondsMatchesTheHostFloatRun) {
+  REQUIRE_TARGET();
+  const auto s = sim::load_scenario("balance");
+  ASSERT_EQ(s.run.duration_s, 20);
+  PilOptions o;
+  o.qemu = options();
+  const auto t0 = std::chrono::steady_clock::now();
+  const PilResult r = run_pil(s, sim::ControllerKind::amlfc, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(r.pil.metrics.fell);
+  EXPECT_EQ(r.pil.samples.size(), 4001u);
+  EXPECT_LE(r.vs_float.delta_rmse_deg, 1e-3) << "the issue's bound";
+  EXPECT_LE(r.vs_float.max_delta_duty, 2.0 / 255) << "at most a PWM step or two apart";
+  EXPECT_EQ(r.qemu_exit, 0);
+  EXPECT_EQ(r.target_stats.steps, 4001u);
+  EXPECT_EQ(r.target_stats.bad_crc + r.target_stats.bad_header + r.target_stats.lost, 0u);
+  EXPECT_EQ(r.host_counters.decoder.bad_crc, 0u);
+  EXPECT_GT(r.target_stats.stack_used_bytes, 0u);
+  EXPECT_LT(r.target_stats.stack_used_bytes, r.hello.stack_bytes);
+  EXPECT_GT(r.cost.min, 1000); // an AMLFC step is thousands of instructions, and counted
+  RecordProperty("pil_wall_s", std::to_string(r.pil_wall_s));
+  RecordProperty("delta_rmse_deg", std::to_string(r.vs_float.delta_rmse_deg));
+  RecordProperty("instructions_mean", std::to_string(r.cost.mean));
+  std::printf("PIL balance 20 s: dRMSE %.3g deg, max |d duty| %.3g, %.0f instructions per step (max %.0f), "
+              "PIL %.1f s, test %.1f s wall\n",
+              r.vs_float.delta_rmse_deg, r.vs_float.max_delta_duty, r.cost.mean, r.cost.max, r.pil_wall_s,
+              wall);
+}
+
+TEST(Firmware, CountsDamagedLostReplayedAndStaleFramesAndStopsTheMotorWhenSamplesStop) {
+  REQUIRE_TARGET();
+  Raw r;
+  ASSERT_TRUE(r.wait(link::FrameType::hello, 10)) << r.q.diagnostics();
+  const auto hello = r.take<link::HelloMsg>(link::FrameType::hello);
+  EXPECT_EQ(hello.cycle_hz, 25'000'000u);
+  link::ConfigMsg c{};
+  c.controller = static_cast<std::uint8_t>(link::ControllerId::pid);
+  c.link_timeout_ms = 100;
+  r.put(r.frame(c, 0));
+  ASSERT_TRUE(r.wait(link::FrameType::ack, 2));
+  EXPECT_EQ(r.take<link::AckMsg>(link::FrameType::ack).result, 0);
+
+  link::SampleMsg s{};
+  s.tilt_counts = 2048 + 91; // leaning forward 2 deg
+  s.gyro_counts = 2048;
+  auto bad_crc = r.frame(s, 1);
+  bad_crc[9] ^= 0x01;
+  auto truncated = r.frame(s, 1);
+  truncated.resize(truncated.size() - 4);
+  auto bad_length = r.frame(s, 1);
+  bad_length[4] = 3;
+  r.put(bad_crc);
+  r.put(truncated);
+  r.put(bad_length);
+  r.put(r.frame(s, 1)); // the good one
+  ASSERT_TRUE(r.wait(link::FrameType::telemetry, 2));
+  const auto t1 = r.take<link::TelemetryMsg>(link::FrameType::telemetry);
+  EXPECT_EQ(t1.sample_seq, 1);
+  EXPECT_GT(t1.pwm_reg, 0);
+  EXPECT_EQ(t1.forward, 1);
+  r.put(r.frame(s, 1)); // replay: the same answer, no step
+  ASSERT_TRUE(r.wait(link::FrameType::telemetry, 2));
+  EXPECT_EQ(r.take<link::TelemetryMsg>(link::FrameType::telemetry).sample_seq, 1);
+  r.put(r.frame(s, 5)); // 2..4 lost
+  ASSERT_TRUE(r.wait(link::FrameType::telemetry, 2));
+  r.take<link::TelemetryMsg>(link::FrameType::telemetry);
+  r.put(r.frame(s, 4)); // late: dropped without an answer
+  r.put(r.frame(link::QueryMsg{}, 6));
+  ASSERT_TRUE(r.wait(link::FrameType::stats, 2));
+  const auto st = r.take<link::StatsMsg>(link::FrameType::stats);
+  // The truncated frame took the next frame's first bytes as its tail and failed its CRC; the
+  // decoder found that frame's start again inside what it held: each damaged frame counted once.
+  EXPECT_EQ(st.bad_crc, 2u);
+  EXPECT_EQ(st.bad_header, 1u);
+  EXPECT_EQ(st.replays, 1u);
+  EXPECT_EQ(st.lost, 3u);
+  EXPECT_EQ(st.stale, 1u);
+  EXPECT_EQ(st.steps, 2u);
+  EXPECT_GT(st.stack_used_bytes, 0u);
+  EXPECT_TRUE(r.got.empty()) << "the stale sample was answered";
+
+  // Silence: within the timeout (plus QEMU's scheduling) the target reports the motor off.
+  ASSERT_TRUE(r.wait(link::FrameType::safe, 3)) << "no safe-state report" << r.q.diagnostics();
+  const auto safe = r.take<link::TelemetryMsg>(link::FrameType::safe);
+  EXPECT_EQ(safe.pwm_reg, 0);
+  EXPECT_EQ(safe.state, static_cast<std::uint8_t>(link::TargetState::link_lost));
+  EXPECT_EQ(safe.sample_seq, 5);
+
+  r.put(r.frame(link::StopMsg{}, 7));
+  ASSERT_TRUE(r.wait(link::FrameType::ack, 2));
+  EXPECT_EQ(r.q.finish(5), 0) << "the firmware exits through semihosting with code 0";
+}
+
+TEST(Firmware, ImageFitsTheBudgetAndHasNoHeap) {
+  REQUIRE_TARGET();
+  const ImageSize z = measure_image(AMLFC_FIRMWARE_IMAGE);
+  EXPECT_TRUE(z.heap_symbols.empty()) << z.heap_symbols.front();
+  EXPECT_GT(z.control_text, 4000u);
+  EXPECT_LE(z.control_flash(), 16u * 1024) << "control code flash";
+  EXPECT_LE(z.control_ram(), 2u * 1024) << "control code RAM";
+  EXPECT_GT(z.stack, 0u);
+  EXPECT_LT(z.control_flash(), z.flash());
+}
+
+TEST(Firmware, MissingQemuOrImageIsAClearErrorNotAHang) {
+  QemuOptions o = options();
+  o.qemu = "no-such-qemu-system-arm";
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    QemuTarget q(o);
+    FAIL() << "started a QEMU that does not exist";
+  } catch (const LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("qemu-system-arm"), std::string::npos) << e.what();
+  }
+  o = options();
+  o.image = "/nonexistent/amlfc_fw.elf";
+  if (find_program(o.qemu).empty()) GTEST_SKIP() << "qemu-system-arm is missing";
+  try {
+    QemuTarget q(o);
+    FAIL() << "started without an image";
+  } catch (const LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("firmware image"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+}
+
+TEST(Firmware, AnImageThatSaysNothingTimesOutWithItsOutput) {
+  // Any ELF that is not the firmware: QEMU runs it, the hello never comes, the wait ends.
+  if (find_program("qemu-system-arm").empty()) GTEST_SKIP() << "qemu-system-arm is missing";
+  QemuOptions o = options();
+  o.image = AMLFC_BINARY; // an x86-64 ELF: QEMU refuses it and exits
+  QemuTarget q(o);
+  LinkClient::Options lo;
+  lo.boot_timeout_s = 3;
+  LinkClient c(q, lo);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(c.wait_hello(), LinkError);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
