@@ -2,20 +2,38 @@
 // translation unit that includes them, so its sections are the image's control code.
 #include "control.hpp"
 
+#include <memory>
+
 #include "amlfc/link/target.hpp"
 
 namespace fw {
 namespace {
-constinit amlfc::link::TargetController<float> g_controller;
+// Constructed at the first configuration, which sets every member anyway. Until then the slot is
+// zero, in .bss: a constinit object would sit in .data, with a 1.5 KB copy of its initial values
+// in flash for nothing.
+union Slot {
+  Slot() {}
+  amlfc::link::TargetController<float> controller;
+};
+Slot g_slot; // static storage: zero, in .bss; the empty constructor writes nothing
+bool g_constructed = false;
+
+amlfc::link::TargetController<float>& controller() {
+  if (!g_constructed) {
+    std::construct_at(&g_slot.controller);
+    g_constructed = true;
+  }
+  return g_slot.controller;
+}
 } // namespace
 
 amlfc::link::AckResult control_configure(const amlfc::link::ConfigMsg& config) {
-  return g_controller.configure(config);
+  return controller().configure(config);
 }
-bool control_configured() { return g_controller.configured(); }
+bool control_configured() { return g_constructed && g_slot.controller.configured(); }
 void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out) {
-  g_controller.step(in, out);
+  controller().step(in, out);
 }
-void control_parameter_fault() { g_controller.parameter_fault(); }
+void control_parameter_fault() { controller().parameter_fault(); }
 
 } // namespace fw

@@ -26,8 +26,8 @@
 namespace amlfc::link {
 
 /// The controllers of core/ in precision T, configured from a ConfigMsg. Every controller's
-/// parameters and state live side by side (about 1.5 KB in float, no union: simpler, and within
-/// the 2 KB budget); only the configured one steps.
+/// parameters and state live side by side (1.5 KB in float, no union: simpler, and within the
+/// 2 KB budget); only the configured one steps.
 template <typename T> class TargetController {
 public:
   /// Takes a configuration; on anything but ok nothing changes (the previous one, if any, stays).
@@ -85,6 +85,11 @@ public:
   /// de = theta'_ref - theta' (SPEC section 2), the controller, duty and PWM. Fills every field of
   /// `out` but the sequence numbers, the state and the cycle count.
   void step(const SampleMsg& in, TelemetryMsg& out) {
+    if (!configured_) { // motor off; Station never asks, but a step must not run on zeros
+      out.status = static_cast<std::uint8_t>(core::Status::bad_parameters);
+      out.pwm_reg = 0;
+      return;
+    }
     constexpr T nan = std::numeric_limits<T>::quiet_NaN();
     constexpr T deg_per_rad = T(180) / T(3.14159265358979323846);
     const T theta_deg = (in.flags & kTiltInvalid) ? nan : core::to_units(tilt_, in.tilt_counts);
@@ -157,7 +162,7 @@ public:
   /// of DE get mean 0 and width 0; AMLFC repairs them at its next step, the fixed controller's
   /// broken sets stop firing. No effect on the controllers without these sets.
   void parameter_fault() {
-    if (id_ != ControllerId::amlfc && id_ != ControllerId::fuzzy) return;
+    if (!configured_ || (id_ != ControllerId::amlfc && id_ != ControllerId::fuzzy)) return;
     auto& sys = id_ == ControllerId::amlfc ? amlfc_s_.sys : fuzzy_p_.sys;
     sys.e.mean[0] = sys.e.width[0] = T(0);
     sys.de.mean[0] = sys.de.width[0] = T(0);
@@ -165,19 +170,20 @@ public:
   }
 
 private:
-  ControllerId id_ = ControllerId::amlfc;
+  // configure() sets every member: until then they only have to be harmless.
+  ControllerId id_{};
   bool configured_ = false;
-  T ts_s_ = T(0.005), k_out_ = T(1), supply_v_ = T(24);
-  core::AdcRange<T> tilt_{T(-45), T(45), 12};
-  core::AdcRange<T> gyro_{T(-300), T(300), 12};
-  core::AmlfcParams<T> amlfc_p_ = core::default_amlfc_params<T>();
-  core::AmlfcState<T> amlfc_s_ = core::initial_state(core::default_amlfc_params<T>());
-  core::FuzzyParams<T> fuzzy_p_ = core::default_fuzzy_params<T>();
+  T ts_s_{}, k_out_{}, supply_v_{};
+  core::AdcRange<T> tilt_{};
+  core::AdcRange<T> gyro_{};
+  core::AmlfcParams<T> amlfc_p_{};
+  core::AmlfcState<T> amlfc_s_{};
+  core::FuzzyParams<T> fuzzy_p_{};
   core::FuzzyState fuzzy_s_{};
   core::PidParams<T> pid_p_{};
   core::PidState<T> pid_s_{};
-  core::AfsmcParams<T> afsmc_p_ = core::default_afsmc_params<T>();
-  core::AfsmcState<T> afsmc_s_ = core::initial_state(core::default_afsmc_params<T>());
+  core::AfsmcParams<T> afsmc_p_{};
+  core::AfsmcState<T> afsmc_s_{};
   core::LqrParams<T> lqr_p_{};
   core::LqrState lqr_s_{};
 };
