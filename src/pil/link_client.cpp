@@ -83,7 +83,10 @@ QemuTarget::QemuTarget(const QemuOptions& o) : o_(o) {
                     "' not found: processor-in-the-loop runs need QEMU for Arm (Debian package "
                     "qemu-system-arm; `make deps` installs it), or name it with --qemu");
   std::error_code ec;
-  if (o.image.empty() || !std::filesystem::is_regular_file(o.image, ec))
+  if (o.image.empty())
+    throw LinkError("no firmware image: this build has none (it needs gcc-arm-none-eabi; `make deps` "
+                    "installs it), name one with --image");
+  if (!std::filesystem::is_regular_file(o.image, ec))
     throw LinkError("firmware image '" + o.image +
                     "' not found: build it with `cmake --build build` (needs gcc-arm-none-eabi; "
                     "`make deps` installs it), or name it with --image");

@@ -152,6 +152,11 @@ StepCost step_cost(const std::vector<std::uint32_t>& cycles, const link::HelloMs
 PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o) {
   PilResult r;
   const link::ConfigMsg config = make_config(s, kind);
+  // QEMU first: a missing QEMU or image is reported before any work, and it boots while the
+  // host-only runs are computed.
+  const auto t0 = std::chrono::steady_clock::now();
+  QemuTarget qemu(o.qemu);
+  const auto h0 = std::chrono::steady_clock::now();
   r.host_double = sim::run(s, kind, true);
   {
     LocalTarget local;
@@ -160,8 +165,7 @@ PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOpt
     client.configure(config);
     r.host_float = sim::run(s, kind, true, &client);
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  QemuTarget qemu(o.qemu);
+  const auto h1 = std::chrono::steady_clock::now();
   LinkClient client(qemu, o.link);
   r.hello = client.wait_hello();
   client.configure(config);
@@ -171,7 +175,8 @@ PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOpt
   r.cost = step_cost(client.step_cycles(), r.hello, o.qemu.icount_shift);
   client.stop();
   r.qemu_exit = qemu.finish(5.0);
-  r.pil_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
+  r.pil_wall_s = std::chrono::duration<double>((t1 - t0) - (h1 - h0)).count();
   r.vs_float = compare_runs(r.pil, r.host_float);
   r.vs_double = compare_runs(r.pil, r.host_double);
   return r;

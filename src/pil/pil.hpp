@@ -50,7 +50,7 @@ struct PilResult {
   LinkClient::Counters host_counters;
   StepCost cost;         // from the target's cycle counter (meaningful with icount)
   int qemu_exit = -1;    // QEMU's exit code after the stop frame (0 expected)
-  double pil_wall_s = 0; // wall time of the PIL run alone (QEMU start to exit)
+  double pil_wall_s = 0; // wall time of the PIL run: QEMU start to exit, less the host-only runs
 };
 
 /// The three runs of a scenario and their comparison. Throws LinkError.
