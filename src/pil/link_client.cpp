@@ -190,8 +190,12 @@ int QemuTarget::finish(double timeout_s) {
 void QemuTarget::write(std::span<const std::uint8_t> bytes) {
   std::size_t n = 0;
   while (n < bytes.size()) {
-    const ssize_t w = send(fd_, bytes.data() + n, bytes.size() - n, MSG_NOSIGNAL);
-    if (w < 0 && errno == EINTR) continue;
+    // Bounded too: a guest that stops reading would otherwise block us once the socket is full.
+    pollfd p{fd_, POLLOUT, 0};
+    if (poll(&p, 1, 5000) == 0)
+      throw LinkError("QEMU's serial port takes no more bytes (5 s)" + diagnostics());
+    const ssize_t w = send(fd_, bytes.data() + n, bytes.size() - n, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (w < 0 && (errno == EINTR || errno == EAGAIN)) continue;
     if (w <= 0)
       throw LinkError("QEMU's serial port is closed (" + std::string(std::strerror(errno)) + ")" +
                       diagnostics());
