@@ -15,5 +15,6 @@ void add_tune_command(CLI::App& root);
 void add_design_command(CLI::App& root);
 void add_faults_command(CLI::App& root);
 void add_sweep_command(CLI::App& root);
+void add_pil_command(CLI::App& root);
 
 } // namespace amlfc::app

@@ -180,7 +180,7 @@ const char* to_string(ControllerKind k) {
   return "?";
 }
 
-RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
+RunResult run(const Scenario& s, ControllerKind kind, bool record_samples, RemoteController* remote) {
   RunResult res{s.name, to_string(kind), {}, {}};
   Metrics& m = res.metrics;
   // Independent, reproducible streams: same seed, same run, whatever is recorded.
@@ -219,7 +219,8 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
     for (std::size_t i = 0; i < s.events.size(); ++i) { // one-shot events
       const Event& e = s.events[i];
       if (fired[i] || t < e.t_s) continue;
-      if (e.type == EventType::parameter_fault) controller.parameter_fault();
+      if (e.type == EventType::parameter_fault)
+        remote ? remote->parameter_fault() : controller.parameter_fault();
       if (e.type == EventType::rider_mass) wip.rider_mass_kg = e.rider_mass_kg;
       if (e.type == EventType::rider_off) { // the footpad opens and the rider's mass leaves
         wip.rider_mass_kg = e.rider_mass_kg;
@@ -247,22 +248,35 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
       const double ref_accel = control_samples == 0 ? 0 : (ref_rate - ref_rate_prev) / ts;
       ref_rate_prev = ref_rate;
       Sample row{};
-      const auto out = controller.step(
-          {e, de, reading.theta_deg, reading.rate_dps, ref_accel, x.y_m - y_target, x.v_mps}, row);
+      core::ControlOutput<double> out;
+      core::SupervisorOutput<double> so{};
+      if (remote) { // the controller is elsewhere: it gets the counts and sends back the PWM register
+        // The supervisor belongs to the target there (docs/FIRMWARE.md); the host only closes the loop.
+        const RemoteOutput r =
+            remote->step({t, raw, reading, ref, ref_rate, ref_accel, x.y_m - y_target, x.v_mps}, row);
+        out = {r.u, r.valid ? core::Status::ok : core::Status::non_finite_output};
+        duty_cmd = r.duty_cmd;
+        in.duty = core::duty_from_pwm<double>(r.pwm);
+        so.state = core::SafetyState::running;
+      } else {
+        out = controller.step(
+            {e, de, reading.theta_deg, reading.rate_dps, ref_accel, x.y_m - y_target, x.v_mps}, row);
+        core::SupervisorInput<double> sin;
+        sin.enable = true;
+        sin.dt_s = ts;
+        sin.theta_deg = reading.theta_deg;
+        sin.rate_dps = reading.rate_dps;
+        sin.tilt_counts = raw.tilt_counts;
+        sin.gyro_counts = raw.gyro_counts;
+        sin.rider_present = rider_present;
+        sin.duty_valid = out.valid();
+        sin.duty = out.valid() ? controller.duty(out.u, s) : 0.0;
+        so = core::step(s.supervisor, sup, sin);
+        duty_cmd = so.duty; // 0 unless RUNNING, and never a non-finite duty
+        pushback_deg = so.theta_ref_offset_deg;
+        in.duty = core::duty_from_pwm<double>(core::pwm_command(duty_cmd)); // Algorithm 2
+      }
       if (!out.valid()) ++m.invalid_outputs;
-      core::SupervisorInput<double> sin;
-      sin.enable = true;
-      sin.dt_s = ts;
-      sin.theta_deg = reading.theta_deg;
-      sin.rate_dps = reading.rate_dps;
-      sin.tilt_counts = raw.tilt_counts;
-      sin.gyro_counts = raw.gyro_counts;
-      sin.rider_present = rider_present;
-      sin.duty_valid = out.valid();
-      sin.duty = out.valid() ? controller.duty(out.u, s) : 0.0;
-      const auto so = core::step(s.supervisor, sup, sin);
-      duty_cmd = so.duty; // 0 unless RUNNING, and never a non-finite duty
-      pushback_deg = so.theta_ref_offset_deg;
       if (m.fault == core::Fault::none &&
           (so.fault != core::Fault::none || so.blocked != core::Fault::none)) {
         m.fault = so.fault != core::Fault::none ? so.fault : so.blocked;
@@ -274,7 +288,6 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples) {
         m.motor_off_t_s = 0; // it never ran
       was_running = so.state == core::SafetyState::running;
       m.final_state = so.state;
-      in.duty = core::duty_from_pwm<double>(core::pwm_command(duty_cmd)); // Algorithm 2
       const double theta_deg = x.theta_rad * kDegPerRad;
       if (rmse_n < rmse_cap) {
         sum_e2 += (ref - theta_deg) * (ref - theta_deg); // eq. 23 on the true angle error
