@@ -54,7 +54,9 @@ void add_compare_command(CLI::App& root) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str()
       ->type_name("N");
-  cmd->add_option("--out", o->out, "Write each run's CSV into this directory as SCENARIO_CONTROLLER.csv")
+  cmd->add_option("--out", o->out,
+                  "Write each run's CSV into this directory as SCENARIO_CONTROLLER.csv, and the --json\n"
+                  "output as comparison.json (what 'amlfc report --from DIR' reads)")
       ->type_name("DIR");
   cmd->add_option(
          "--sweep", o->sweep,
@@ -89,6 +91,9 @@ void add_compare_command(CLI::App& root) {
           io::write_atomic((std::filesystem::path(o->out) / (stem + "_" + r.controller + ".csv")).string(),
                            sim::to_csv(r));
         }
+      // The table's numbers beside the runs, so that `amlfc report --from DIR` need not simulate.
+      io::write_atomic((std::filesystem::path(o->out) / "comparison.json").string(),
+                       sim::comparison_json(result) + "\n");
     }
     std::printf("%s", o->json ? (sim::comparison_json(result) + "\n").c_str()
                               : sim::comparison_text(result).c_str());
