@@ -1,0 +1,21 @@
+#pragma once
+/// The report's input read back from what `amlfc compare --out DIR` wrote, so that a page can be
+/// made without simulating again. Errors are io::InputError naming the file and the line.
+
+#include <string>
+#include <vector>
+
+#include "report/report.hpp"
+
+namespace amlfc::report {
+
+/// One run's CSV (sim::to_csv): the columns the report draws, found by their header names, so
+/// that columns added later or in another order do not matter. "nan" and "inf" read as such.
+std::vector<sim::Sample> read_run_csv(const std::string& path);
+
+/// DIR/comparison.json (the table's numbers, as `compare --json` prints them), every
+/// DIR/SCENARIO_CONTROLLER.csv it names, and DIR/rider_sweep.json (`compare --sweep rider --json`)
+/// if it is there. Scenarios and controllers come in the order of `amlfc compare`.
+ReportInput read_compare_dir(const std::string& dir);
+
+} // namespace amlfc::report

@@ -1,0 +1,36 @@
+#pragma once
+/// The comparison as one self-contained HTML page (SPEC section 9): Table 2 beside the paper's
+/// numbers, every scenario's four panels (Fig. 13-17: angle, angular velocity, position,
+/// velocity), AMLFC's sets before and after adaptation and their parameters over time, and the
+/// rider sweep. Plots are inline SVG; the numbers the page shows are also in
+/// <script type="application/json" id="data">. Pure: data in, HTML out.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/compare.hpp"
+
+namespace amlfc::report {
+
+/// What the page shows, from a fresh comparison or from a `compare --out` folder.
+struct ReportInput {
+  std::vector<std::string> scenarios;   // in page order
+  std::vector<std::string> controllers; // sim::to_string names, in page order
+  nlohmann::json comparison;            // sim::comparison_json, parsed: the tables' numbers
+  std::vector<std::vector<std::vector<sim::Sample>>> samples; // [scenario][controller]; may be empty
+  nlohmann::json sweep;              // sim::rider_sweep_json, parsed; null: no sweep section
+  std::string source = "simulation"; // said on the page: "simulation" or the folder read
+};
+
+/// From a comparison run with record = true, and the rider sweep if there is one.
+ReportInput from_comparison(const sim::Comparison& c, const sim::RiderSweep* sweep);
+
+/// Digits after the point of each metric in the tables (the JSON block carries them too).
+int decimals_of(const std::string& metric);
+
+/// The page. Deterministic: the same input gives the same bytes.
+std::string render_html(const ReportInput& in);
+
+} // namespace amlfc::report

@@ -1,0 +1,203 @@
+#include "report/report.hpp"
+#include "report/svg.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <regex>
+
+namespace amlfc::report {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+nlohmann::json data_block(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"data\">";
+  const auto a = html.find(open);
+  EXPECT_NE(a, std::string::npos);
+  const auto b = html.find("</script>", a);
+  return nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+}
+
+/// A comparison without simulating: two scenarios, two controllers, synthetic samples.
+ReportInput synthetic(const std::string& scenario_name = "balance") {
+  ReportInput in;
+  in.scenarios = {scenario_name, "move_forward"};
+  in.controllers = {"amlfc", "pid"};
+  in.comparison = nlohmann::json::parse(R"({"seeds": 1, "scenarios": {)"
+                                        R"("move_forward": {"amlfc": {"rmse_deg": 0.21364, "fell": false,
+                                            "settling_s": 0, "peak_theta_deg": 1.09, "final_y_error_m": 0.038,
+                                            "rms_duty": 0.035, "saturated_s": 0, "fault": "none"},
+                                          "pid": {"rmse_deg": 0.571, "fell": true, "settling_s": null,
+                                            "peak_theta_deg": 45.2, "final_y_error_m": -0.0004,
+                                            "rms_duty": 0.88, "saturated_s": 17.32, "fault": "none"}}}})");
+  in.comparison["scenarios"][scenario_name] = in.comparison["scenarios"]["move_forward"];
+  for (std::size_t i = 0; i < 2; ++i) {
+    auto& row = in.samples.emplace_back();
+    for (std::size_t j = 0; j < 2; ++j) {
+      auto& s = row.emplace_back();
+      for (int n = 0; n <= 4000; ++n) {
+        sim::Sample x{};
+        x.t_s = n * 0.005;
+        x.theta_deg = std::sin(n * 0.01) * (1 + static_cast<double>(j));
+        x.rate_dps = std::cos(n * 0.01) * 2;
+        x.y_m = n / 4000.0;
+        x.v_mps = 0.05;
+        x.y_target_m = std::min(1.0, n / 1600.0);
+        for (int k = 0; k < 5; ++k) {
+          x.e_mean[k] = -5 + 2.5 * k + (n > 2000 ? 0.3 : 0);
+          x.e_width[k] = 1.5;
+          x.de_mean[k] = -20 + 10 * k;
+          x.de_width[k] = 6 - (n > 3000 ? 1 : 0);
+        }
+        x.beta_m = 0.2;
+        x.beta_v = 0.1;
+        s.push_back(x);
+      }
+      if (j == 1) s.back().theta_deg = kNaN; // it fell: the last angle is not a number
+    }
+  }
+  in.sweep = nlohmann::json::parse(R"({"cells": [
+      {"scenario": "balance", "rider_mass_kg": 50, "rider_com_height_m": 0.9,
+       "controllers": {"amlfc": {"rmse_deg": 0.3, "fell": false}, "pid": {"rmse_deg": 9, "fell": true}}},
+      {"scenario": "balance", "rider_mass_kg": 100, "rider_com_height_m": 0.9,
+       "controllers": {"amlfc": {"rmse_deg": 0.25, "fell": false}, "pid": {"rmse_deg": 1.1, "fell": false}}}],
+      "summary": {"amlfc": {"falls": 0, "mean_rmse_deg": 0.275, "worst_rmse_deg": 0.3},
+                  "pid": {"falls": 1, "mean_rmse_deg": 1.1, "worst_rmse_deg": 1.1}}})");
+  return in;
+}
+
+TEST(Report, IsOneSelfContainedPageWithNothingToFetch) {
+  const std::string html = render_html(synthetic());
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("@import"), std::string::npos);
+  EXPECT_EQ(html.find("<img"), std::string::npos);
+  // The only URL is the SVG namespace, which names and fetches nothing.
+  EXPECT_EQ(count(html, "http"), count(html, "xmlns=\"http://www.w3.org/2000/svg\""));
+  EXPECT_EQ(count(html, "<script"), 1u); // the data block, no code
+}
+
+TEST(Report, EveryTableCellEqualsTheJsonBlock) {
+  const std::string html = render_html(synthetic());
+  const auto data = data_block(html);
+  const std::regex cell_re("<td class=\"[^\"]*\" data-scenario=\"([^\"]*)\" data-controller=\"([^\"]*)\" "
+                           "data-key=\"([^\"]*)\">([^<]*)</td>");
+  int cells = 0, paper = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), cell_re); it != std::sregex_iterator();
+       ++it) {
+    const std::string s = (*it)[1], c = (*it)[2], key = (*it)[3], text = (*it)[4];
+    ++cells;
+    nlohmann::json want;
+    if (s == "sweep")
+      want = key == "falls" ? data["sweep"]["summary"][c]["falls"] : data["sweep"]["summary"][c][key];
+    else if (key == "paper_rmse_deg") {
+      want = data["paper"][s][c];
+      ++paper;
+    } else
+      want = data["comparison"]["scenarios"][s][c][key];
+    if (key == "fell") {
+      EXPECT_EQ(text, want.get<bool>() ? "FELL" : "no");
+    } else if (key == "fault") {
+      EXPECT_EQ(text, want.get<std::string>());
+    } else if (want.is_null()) {
+      EXPECT_EQ(text, "&ndash;") << s << " " << c << " " << key;
+    } else if (key == "falls") {
+      EXPECT_EQ(text, std::to_string(want.get<int>()));
+    } else {
+      const int d = data["decimals"][key];
+      EXPECT_EQ(text, fixed(want.get<double>(), d)) << s << " " << c << " " << key;
+    }
+  }
+  EXPECT_EQ(cells, 2 * 2 * 2 + 2 * 2 * 8 + 2 * 3); // Table 2, the metrics, the sweep summary
+  EXPECT_EQ(paper, 4);
+  EXPECT_EQ(data["paper"]["balance"]["amlfc"], 0.5863); // the paper's Table 2, marked
+  EXPECT_EQ(data["paper"]["balance"]["pid"], 1.6490);
+  EXPECT_NE(html.find("data-key=\"paper_rmse_deg\">0.5863</td>"), std::string::npos);
+  EXPECT_NE(html.find("class=\"num paper\""), std::string::npos);
+  EXPECT_TRUE(data["paper"]["move_forward"]["amlfc"] == 0.9129);
+}
+
+TEST(Report, EveryPlotIsInTheJsonWithItsSeries) {
+  const std::string html = render_html(synthetic());
+  const auto data = data_block(html);
+  // 2 scenarios x 4 panels, 2 x 7 adaptation charts, 1 sweep scenario x 1 height.
+  EXPECT_EQ(data["plots"].size(), 2u * 4 + 2 * 7 + 1);
+  EXPECT_EQ(count(html, "<svg class=\"plot\""), data["plots"].size());
+  std::size_t paths = 0;
+  for (const auto& p : data["plots"]) {
+    const std::string id = p["id"];
+    EXPECT_NE(
+        html.find("data-plot=\"" + id + "\" data-series=\"" + std::to_string(p["series"].size()) + "\""),
+        std::string::npos)
+        << id;
+    paths += p["series"].size();
+  }
+  EXPECT_EQ(count(html, "<path class=\"series\""), paths);
+  // Runs: both controllers; the sets of E and DE: five before and five after.
+  EXPECT_EQ(data["plots"][0]["id"], "run-balance-theta");
+  EXPECT_EQ(data["plots"][0]["series"].size(), 2u);
+  EXPECT_EQ(data["plots"][0]["series"][1]["name"], "amlfc"); // drawn last, on top
+  EXPECT_EQ(data["plots"][8]["id"], "mf-balance-e");
+  EXPECT_EQ(data["plots"][8]["series"].size(), 10u);
+  // The sweep marks pid's fall at 50 kg and leaves its line out there.
+  const auto& sw = data["plots"].back();
+  EXPECT_EQ(sw["falls"].size(), 1u);
+  EXPECT_EQ(sw["falls"][0]["x"], 50);
+  EXPECT_TRUE(sw["series"][0]["y"][0].is_null());
+  EXPECT_EQ(count(html, "<path class=\"fell\""), 1u);
+}
+
+TEST(Report, NoNumberOnThePageIsNan) {
+  const std::string html = render_html(synthetic());
+  const auto end_of_markup = html.find("<script type=\"application/json\"");
+  const std::string markup = html.substr(0, end_of_markup);
+  EXPECT_EQ(markup.find("nan"), std::string::npos);
+  EXPECT_EQ(markup.find("inf\""), std::string::npos);
+  EXPECT_EQ(html.find("NaN"), std::string::npos); // JSON has null, never NaN
+}
+
+TEST(Report, NamesCannotBreakOutOfTheMarkupOrTheDataBlock) {
+  const std::string evil = "</script><script>alert(1)</script>&\"";
+  const std::string html = render_html(synthetic(evil));
+  EXPECT_EQ(count(html, "</script>"), 1u);
+  EXPECT_EQ(count(html, "<script"), 1u);
+  const auto data = data_block(html);
+  EXPECT_EQ(data["scenarios"][0], evil);
+  EXPECT_TRUE(data["comparison"]["scenarios"].contains(evil));
+}
+
+TEST(Report, SameInputSameBytesAndADecimatedSize) {
+  const auto in = synthetic();
+  const std::string a = render_html(in), b = render_html(in);
+  EXPECT_EQ(a, b);
+  // 2 x 2 runs of 4001 samples in 8 panels plus the adaptation: well under 1 MB.
+  EXPECT_LT(a.size(), 1'000'000u);
+}
+
+TEST(Report, FromARealComparison) {
+  const auto c = sim::compare({"balance"}, {sim::ControllerKind::amlfc, sim::ControllerKind::pid}, true);
+  const auto in = from_comparison(c, nullptr);
+  ASSERT_EQ(in.samples.size(), 1u);
+  ASSERT_EQ(in.samples[0].size(), 2u);
+  EXPECT_EQ(in.samples[0][0].size(), c.runs[0][0].samples.size());
+  EXPECT_EQ(in.comparison, nlohmann::json::parse(sim::comparison_json(c)));
+  const std::string html = render_html(in);
+  const auto data = data_block(html);
+  EXPECT_EQ(data["comparison"]["scenarios"]["balance"]["amlfc"]["rmse_deg"].get<double>(),
+            c.mean[0][0].rmse_deg);
+  EXPECT_TRUE(data["sweep"].is_null());
+  EXPECT_EQ(html.find("id=\"sweep\""), std::string::npos);
+  EXPECT_EQ(data["plots"].size(), 4u + 7);
+}
+
+} // namespace
+} // namespace amlfc::report
