@@ -14,5 +14,6 @@ void add_compare_command(CLI::App& root);
 void add_tune_command(CLI::App& root);
 void add_design_command(CLI::App& root);
 void add_faults_command(CLI::App& root);
+void add_report_command(CLI::App& root);
 
 } // namespace amlfc::app

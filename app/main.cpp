@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   amlfc::app::add_tune_command(app);
   amlfc::app::add_design_command(app);
   amlfc::app::add_faults_command(app);
+  amlfc::app::add_report_command(app);
   amlfc::app::add_demo_command(app);
   if (argc > 1 && argv[1][0] != '-' &&
       app.get_subcommands([&](const CLI::App* s) { return s->get_name() == argv[1]; }).empty()) {

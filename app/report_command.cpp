@@ -1,0 +1,98 @@
+// amlfc report: the comparison as one self-contained HTML page.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "io/io.hpp"
+#include "report/load.hpp"
+#include "report/report.hpp"
+#include "sim/compare.hpp"
+
+namespace amlfc::app {
+namespace {
+
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const auto comma = list.find(',', start);
+    const auto item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+} // namespace
+
+void add_report_command(CLI::App& root) {
+  struct Opts {
+    std::string out = "report.html", from, scenarios, controllers = "amlfc,fuzzy,pid,afsmc,lqr,pid-tuned";
+    int seeds = 1;
+    bool no_sweep = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = root.add_subcommand(
+      "report",
+      "Write the comparison as one HTML page that needs no network: Table 2 beside the paper's numbers\n"
+      "and every run's metrics; per scenario the angle [deg], angular velocity [deg/s], position [m] and\n"
+      "velocity [m/s] of every controller over time [s]; AMLFC's fuzzy sets before and after adaptation\n"
+      "and their means, widths and learning rates over time; the rider sweep (RMSE [deg], falls).");
+  cmd->add_option("--out", o->out, "The page to write (- for standard output)")
+      ->capture_default_str()
+      ->type_name("FILE");
+  auto* from =
+      cmd->add_option("--from", o->from,
+                      "Read a folder written by 'amlfc compare --out DIR' (comparison.json and the\n"
+                      "CSV files; rider_sweep.json from 'amlfc compare --sweep rider --json' if present)\n"
+                      "instead of simulating")
+          ->type_name("DIR");
+  auto* seeds =
+      cmd->add_option("--seeds", o->seeds,
+                      "Runs per cell: the tables show means over the scenario's seed and the next N-1;\n"
+                      "the plots the first seed's run")
+          ->check(CLI::Range(1, 1000))
+          ->capture_default_str()
+          ->type_name("N");
+  auto* scen = cmd->add_option("--scenarios", o->scenarios,
+                               "Comma-separated scenario names or files (default: the five built-in)")
+                   ->type_name("LIST");
+  auto* ctl = cmd->add_option("--controllers", o->controllers,
+                              "Comma-separated: amlfc, fuzzy, pid, afsmc, lqr, pid-tuned")
+                  ->type_name("LIST")
+                  ->capture_default_str();
+  cmd->add_flag("--no-sweep", o->no_sweep,
+                "Leave out the rider sweep (it runs every controller 30 more times)");
+  from->excludes(seeds)->excludes(scen)->excludes(ctl);
+  cmd->callback([o] {
+    report::ReportInput in;
+    if (!o->from.empty()) {
+      in = report::read_compare_dir(o->from);
+      if (o->no_sweep) in.sweep = nullptr;
+    } else {
+      const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split_list(o->scenarios);
+      std::vector<sim::ControllerKind> controllers;
+      for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
+      if (scenarios.empty() || controllers.empty())
+        throw io::InputError("amlfc report", 0, "give at least one scenario and one controller");
+      const auto c = sim::compare(scenarios, controllers, true, o->seeds);
+      if (o->no_sweep) {
+        in = report::from_comparison(c, nullptr);
+      } else {
+        const auto sw = sim::rider_sweep({"balance", "move_forward"}, controllers);
+        in = report::from_comparison(c, &sw);
+      }
+    }
+    const std::string html = report::render_html(in);
+    io::write_atomic(o->out, html);
+    if (o->out != "-")
+      std::fprintf(stderr, "amlfc report: wrote %s (%.2f MB): %zu scenarios x %zu controllers%s\n",
+                   o->out.c_str(), static_cast<double>(html.size()) / 1e6, in.scenarios.size(),
+                   in.controllers.size(), in.sweep.is_null() ? ", no rider sweep" : ", rider sweep");
+  });
+}
+
+} // namespace amlfc::app
