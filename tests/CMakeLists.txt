@@ -32,3 +32,15 @@ if(ARM_GXX)
 else()
   message(WARNING "arm-none-eabi-g++ not found: the target compile test is not registered (make deps installs it)")
 endif()
+
+# The HTML report in a real browser (tests/browser): `amlfc report` writes the whole page (five
+# scenarios x six controllers and the rider sweep), then Debian's headless Chromium, driven by
+# playwright-core, checks it and leaves report.png here. Skipped (exit 77) with the reason when
+# node, tests/browser/node_modules or /usr/bin/chromium is missing; `make test` installs them.
+add_test(NAME report_page_written COMMAND amlfc report --out ${CMAKE_CURRENT_BINARY_DIR}/report.html)
+set_tests_properties(report_page_written PROPERTIES FIXTURES_SETUP report_page TIMEOUT 1200)
+add_test(NAME report_page_in_chromium
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh ${CMAKE_CURRENT_BINARY_DIR}/report.html
+          ${CMAKE_CURRENT_BINARY_DIR}/report.png)
+set_tests_properties(report_page_in_chromium PROPERTIES FIXTURES_REQUIRED report_page SKIP_RETURN_CODE 77
+                     TIMEOUT 600)
