@@ -52,3 +52,21 @@ format:
 
 clean:
 	rm -rf $(BUILD) $(BENCH_BUILD)
+
+# The report's browser test (tests/browser, run by ctest): Debian's Chromium, and playwright-core
+# from npm. Node.js 20+ with its npm must be on the machine already (here it does not come from
+# Debian, whose npm package would conflict with it), so it is checked, not installed.
+DEB_PACKAGES += chromium
+BROWSER_TEST := tests/browser
+
+.PHONY: browser-deps
+browser-deps: deps $(BROWSER_TEST)/node_modules/.package-lock.json
+
+# npm ci only when package.json or the lockfile is newer than what node_modules holds.
+$(BROWSER_TEST)/node_modules/.package-lock.json: $(BROWSER_TEST)/package.json $(BROWSER_TEST)/package-lock.json
+	@command -v npm >/dev/null 2>&1 && node -e 'process.exit(+process.versions.node.split(".")[0] >= 20 ? 0 : 1)' || \
+	  { echo "make: Node.js 20 or later with npm is needed for tests/browser (the report's browser test)" >&2; exit 1; }
+	cd $(BROWSER_TEST) && npm ci --no-audit --no-fund
+	@touch $@
+
+test: browser-deps
