@@ -1,5 +1,6 @@
-// The LQR step: exact -K x, clamping, guards, float against double, and the nominal design closed
-// around the nonlinear wheeled inverted pendulum.
+// The LQR steps: the full-state one (exact -K x, clamping, guards, float against double, the nominal
+// design closed around the nonlinear wheeled inverted pendulum) and the LQG (its arithmetic written
+// out by hand, the integral's anti-windup, guards).
 #include "amlfc/core/lqr.hpp"
 
 #include <gtest/gtest.h>
@@ -131,6 +132,139 @@ TEST(Lqr, FloatClosedLoopStaysNearDouble) {
   const BalanceRun d = balance_from<double>(5 * deg, 5.0), f = balance_from<float>(5 * deg, 5.0);
   EXPECT_NEAR(f.x.theta_rad, d.x.theta_rad, 1e-5);
   EXPECT_NEAR(f.x.y_m, d.x.y_m, 1e-4);
+}
+
+// --- LQG -------------------------------------------------------------------------------------
+
+constexpr std::size_t kN = kLqgStates, kM = kLqgMeasurements;
+
+/// Small hand-made parameters whose every entry is known, so the step can be recomputed by hand.
+LqgParams<double> toy_lqg() {
+  LqgParams<double> p;
+  for (std::size_t i = 0; i < kN; ++i) {
+    p.a[i][i] = 0.9;
+    p.b[i] = 0.01 * static_cast<double>(i + 1);
+    p.k[i] = 0.1 * static_cast<double>(i + 1);
+  }
+  p.a[0][1] = 0.005;
+  for (std::size_t j = 0; j < kM; ++j) {
+    p.c[j][j] = 1;
+    p.l[j][j] = 0.5;
+    p.initial[j][j] = 1;
+  }
+  p.l[4][0] = 0.25; // the bias learns from the tilt innovation
+  p.k_y_err = 2;
+  p.k_ref = -3;
+  p.k_int = 4;
+  p.ts_s = 0.005;
+  p.duty_limit = 1;
+  return p;
+}
+
+TEST(Lqg, DutyIsTheGainOnTheUpdatedEstimateAndThePredictionUsesIt) {
+  const LqgParams<double> p = toy_lqg();
+  LqgState<double> s;
+  const LqgInput<double> in0{0.01, -0.02, 0.03, 0.04, 0.005};
+  // First step: x_hat = initial y, so the innovation is 0 and x = (0.01, -0.02, 0.04, 0, ...).
+  const auto o0 = step(p, s, in0);
+  ASSERT_TRUE(o0.valid());
+  const double u0 = -(0.1 * 0.01 + 0.2 * -0.02 + 0.3 * 0.04) - 2 * 0.03 + 3 * 0.005 - 4 * 0.0;
+  EXPECT_DOUBLE_EQ(o0.u, u0);
+  EXPECT_TRUE(s.started);
+  EXPECT_DOUBLE_EQ(s.integral_rad_s, 0.005 * (0.01 - 0.005));
+  EXPECT_DOUBLE_EQ(s.x_hat[0], 0.9 * 0.01 + 0.005 * -0.02 + 0.01 * u0);
+  EXPECT_DOUBLE_EQ(s.x_hat[1], 0.9 * -0.02 + 0.02 * u0);
+  EXPECT_DOUBLE_EQ(s.x_hat[2], 0.9 * 0.04 + 0.03 * u0);
+  EXPECT_DOUBLE_EQ(s.x_hat[5], 0.06 * u0);
+  // Second step: the innovation is y - c x_hat, weighted by l.
+  const std::array<double, kN> pred = s.x_hat;
+  const double z = s.integral_rad_s;
+  const LqgInput<double> in1{0.02, 0.01, 0.035, 0.05, 0.006};
+  const auto o1 = step(p, s, in1);
+  const double nu0 = 0.02 - pred[0], nu1 = 0.01 - pred[1], nu2 = 0.05 - pred[2];
+  std::array<double, kN> x = pred;
+  x[0] += 0.5 * nu0;
+  x[1] += 0.5 * nu1;
+  x[2] += 0.5 * nu2;
+  x[4] += 0.25 * nu0;
+  double u1 = -2 * 0.035 + 3 * 0.006 - 4 * z;
+  for (std::size_t i = 0; i < kN; ++i) u1 -= 0.1 * static_cast<double>(i + 1) * x[i];
+  EXPECT_NEAR(o1.u, u1, 1e-15);
+  EXPECT_NEAR(s.x_hat[4], 0.9 * x[4] + 0.05 * u1, 1e-15);
+}
+
+TEST(Lqg, IntegralHoldsWhileItWouldDeepenASaturationAndUnwindsOtherwise) {
+  LqgParams<double> p = toy_lqg();
+  p.k = {};
+  p.k_y_err = p.k_ref = 0;
+  p.k_int = 100;
+  p.duty_limit = 0.5;
+  LqgState<double> s;
+  s.started = true;
+  s.integral_rad_s = -0.01; // u = -k_int z = 1: saturated high
+  // theta_reading - ref < 0 would make z more negative and u higher: held.
+  const auto hi = step(p, s, LqgInput<double>{-0.02, 0, 0, 0, 0});
+  EXPECT_DOUBLE_EQ(hi.u, 0.5);
+  EXPECT_DOUBLE_EQ(s.integral_rad_s, -0.01);
+  // The other sign brings it back: integrates.
+  step(p, s, LqgInput<double>{0.02, 0, 0, 0, 0});
+  EXPECT_DOUBLE_EQ(s.integral_rad_s, -0.01 + 0.005 * 0.02);
+  // Inside the limit it always integrates.
+  s.integral_rad_s = 0.001; // u = -0.1
+  step(p, s, LqgInput<double>{0.02, 0, 0, 0, 0.01});
+  EXPECT_DOUBLE_EQ(s.integral_rad_s, 0.001 + 0.005 * 0.01);
+}
+
+TEST(Lqg, DutyIsClampedAndThePredictionSeesTheClampedDuty) {
+  LqgParams<double> p = toy_lqg();
+  p.duty_limit = 0.2;
+  LqgState<double> s;
+  const auto o = step(p, s, LqgInput<double>{0, 0, -1, 0, 0}); // -k_y_err y_err = 2
+  EXPECT_DOUBLE_EQ(o.u, 0.2);
+  EXPECT_DOUBLE_EQ(s.x_hat[kN - 1], p.b[kN - 1] * 0.2);
+}
+
+TEST(Lqg, NonFiniteReadingGivesZeroAndTheModelRunsOnWithZeroDuty) {
+  const LqgParams<double> p = toy_lqg();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 5; ++i) {
+    LqgState<double> s;
+    step(p, s, LqgInput<double>{0.01, 0.02, 0.03, 0.04, 0.0});
+    const std::array<double, kN> before = s.x_hat;
+    const double z = s.integral_rad_s;
+    LqgInput<double> in{0.01, 0.02, 0.03, 0.04, 0.0};
+    (i == 0   ? in.theta_rad
+     : i == 1 ? in.omega_rad_s
+     : i == 2 ? in.y_err_m
+     : i == 3 ? in.v_mps
+              : in.theta_ref_rad) = nan;
+    const auto o = step(p, s, in);
+    EXPECT_EQ(o.status, Status::non_finite_input) << i;
+    EXPECT_EQ(o.u, 0.0) << i;
+    EXPECT_DOUBLE_EQ(s.x_hat[0], 0.9 * before[0] + 0.005 * before[1]) << i;
+    EXPECT_DOUBLE_EQ(s.x_hat[3], 0.9 * before[3]) << i;
+    EXPECT_EQ(s.integral_rad_s, z) << i;
+  }
+  // Before the first valid reading there is nothing to run on.
+  LqgState<double> fresh;
+  EXPECT_EQ(step(p, fresh, LqgInput<double>{nan, 0, 0, 0, 0}).status, Status::non_finite_input);
+  EXPECT_FALSE(fresh.started);
+}
+
+TEST(Lqg, BadParametersAndNonFiniteMatricesAreRefused) {
+  LqgParams<double> p = toy_lqg();
+  LqgState<double> s;
+  p.duty_limit = 0;
+  EXPECT_EQ(step(p, s, LqgInput<double>{}).status, Status::bad_parameters);
+  p = toy_lqg();
+  p.ts_s = 0;
+  EXPECT_EQ(step(p, s, LqgInput<double>{}).status, Status::bad_parameters);
+  p = toy_lqg();
+  p.k[2] = std::numeric_limits<double>::infinity();
+  const auto o = step(p, s, LqgInput<double>{0, 0, 0, 0.1, 0});
+  EXPECT_EQ(o.status, Status::non_finite_output);
+  EXPECT_EQ(o.u, 0.0);
+  EXPECT_FALSE(s.started); // restarts from the next reading
 }
 
 } // namespace

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "amlfc/core/amlfc.hpp"
+#include "amlfc/core/lqr.hpp"
 
 namespace {
 std::size_t g_allocations = 0;
@@ -52,6 +53,25 @@ TEST(NoHeap, ControllerStepsDoNotAllocate) {
     acc += static_cast<double>(step(fp, fs, static_cast<float>(e), static_cast<float>(de)).u);
     acc += static_cast<double>(step(pf, sf, static_cast<float>(e), static_cast<float>(de)).u);
     acc += evaluate(st.sys, e, de, Path::active_cell).u;
+  }
+  EXPECT_EQ(g_allocations, before);
+  EXPECT_TRUE(std::isfinite(acc));
+}
+
+TEST(NoHeap, LqgStepDoesNotAllocate) {
+  LqgParams<double> p; // arithmetic is the same whatever the matrices hold
+  for (std::size_t i = 0; i < kLqgStates; ++i) {
+    p.a[i][i] = 0.9;
+    p.k[i] = 0.1;
+  }
+  p.l[0][0] = p.c[0][0] = 1;
+  p.k_int = 1;
+  LqgState<double> st;
+  double acc = 0;
+  const std::size_t before = g_allocations;
+  for (int k = 0; k < 10000; ++k) {
+    const double x = 0.01 * std::sin(0.01 * k);
+    acc += step(p, st, LqgInput<double>{x, 0.1 * x, x, x, 0.5 * x}).u;
   }
   EXPECT_EQ(g_allocations, before);
   EXPECT_TRUE(std::isfinite(acc));

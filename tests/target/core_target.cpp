@@ -1,6 +1,7 @@
 // Instantiates the float controllers with the Cortex-M4F flags (see tests/CMakeLists.txt): the
 // core must compile freestanding, without exceptions, RTTI or double promotion.
 #include "amlfc/core/amlfc.hpp"
+#include "amlfc/core/lqr.hpp"
 
 using namespace amlfc::core;
 
@@ -20,4 +21,17 @@ extern "C" float literal_step(float e_deg, float de_dps) {
     return q;
   }();
   return step(p, g_state, e_deg, de_dps).u;
+}
+
+// The LQR baseline's steps in float: full-state feedback and the LQG (Kalman estimate + integral).
+extern "C" float lqr_step(float theta_rad, float omega_rad_s, float y_m, float v_mps) {
+  static const LqrParams<float> p{{-17.0f, -4.0f, -0.9f, -2.5f}, 1.0f};
+  LqrState st;
+  return step(p, st, LqrInput<float>{theta_rad, omega_rad_s, y_m, v_mps}).u;
+}
+extern "C" float lqg_step(float theta_rad, float omega_rad_s, float y_err_m, float v_mps,
+                          float theta_ref_rad) {
+  static const LqgParams<float> p{}; // the host computes the matrices; zeros still exercise the arithmetic
+  static LqgState<float> st;
+  return step(p, st, LqgInput<float>{theta_rad, omega_rad_s, y_err_m, v_mps, theta_ref_rad}).u;
 }
