@@ -1,17 +1,22 @@
 // The LQR steps: the full-state one (exact -K x, clamping, guards, float against double, the nominal
 // design closed around the nonlinear wheeled inverted pendulum) and the LQG (its arithmetic written
-// out by hand, the integral's anti-windup, guards).
+// out by hand, the integral's anti-windup, guards, and float against double closed through the
+// simulator's sensors).
 #include "amlfc/core/lqr.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 
+#include "design/lqg_design.hpp"
 #include "design/lqr_design.hpp"
 #include "sim/plant.hpp"
+#include "sim/random.hpp"
+#include "sim/sensors.hpp"
 
 namespace amlfc::core {
 namespace {
@@ -265,6 +270,99 @@ TEST(Lqg, BadParametersAndNonFiniteMatricesAreRefused) {
   EXPECT_EQ(o.status, Status::non_finite_output);
   EXPECT_EQ(o.u, 0.0);
   EXPECT_FALSE(s.started); // restarts from the next reading
+}
+
+/// The simulator's chain without its runner: nonlinear plant (RK4 at 1 ms), rider sway, the sensors
+/// with their noise, bias, filters and 12-bit ADC, the outer loop of SPEC section 2, and the
+/// designed LQG in precision T. One seed for every T, so only the controller's precision differs.
+struct LqgRun {
+  std::vector<double> theta_deg, e_deg; // true angle, theta_ref - theta
+  double max_abs_theta_deg = 0, max_abs_duty = 0;
+  bool all_valid = true;
+};
+template <typename T> LqgRun lqg_closed_loop(double theta0_deg, double t_end_s) {
+  const design::LqgSetup setup;
+  const auto pd = design::lqg_params(design::design_lqg(setup));
+  LqgParams<T> p;
+  const auto cast = [](double x) { return static_cast<T>(x); };
+  for (std::size_t i = 0; i < kN; ++i) {
+    p.b[i] = cast(pd.b[i]);
+    p.k[i] = cast(pd.k[i]);
+    for (std::size_t j = 0; j < kN; ++j) p.a[i][j] = cast(pd.a[i][j]);
+    for (std::size_t j = 0; j < kM; ++j) {
+      p.c[j][i] = cast(pd.c[j][i]);
+      p.l[i][j] = cast(pd.l[i][j]);
+      p.initial[i][j] = cast(pd.initial[i][j]);
+    }
+  }
+  p.k_y_err = cast(pd.k_y_err);
+  p.k_ref = cast(pd.k_ref);
+  p.k_int = cast(pd.k_int);
+  p.ts_s = cast(pd.ts_s);
+  p.duty_limit = cast(pd.duty_limit);
+  LqgState<T> st;
+
+  constexpr double deg = std::numbers::pi / 180;
+  const sim::WipParams wp;
+  sim::Sensors sensors(setup.sensors);
+  sim::RiderSway sway(setup.sway);
+  sim::Random rider_rng(7), sensor_rng(8);
+  sim::PlantState x{theta0_deg * deg, 0, 0, 0};
+  sim::PlantAux aux;
+  sensors.reset(x.theta_rad, x.omega_rps);
+  const double alpha = -std::expm1(-setup.ts_s / setup.ref_filter_s);
+  double ref_deg = 0, duty = 0;
+  LqgRun run;
+  const int n = static_cast<int>(std::lround(t_end_s / 1e-3));
+  for (int i = 0; i < n; ++i) {
+    if (i % 5 == 0) {
+      const sim::Reading r = sensors.to_units(sensors.convert(sensor_rng));
+      const double raw =
+          std::clamp(-setup.k_y_deg_per_m * x.y_m - setup.k_v_deg_per_mps * x.v_mps, -4.0, 4.0);
+      ref_deg += alpha * (raw - ref_deg);
+      const auto o = step(p, st,
+                          LqgInput<T>{cast(r.theta_deg * deg), cast(r.rate_dps * deg), cast(x.y_m),
+                                      cast(x.v_mps), cast(ref_deg * deg)});
+      run.all_valid = run.all_valid && o.valid();
+      duty = static_cast<double>(o.u);
+      run.max_abs_duty = std::max(run.max_abs_duty, std::abs(duty));
+      run.theta_deg.push_back(x.theta_rad / deg);
+      run.e_deg.push_back(ref_deg - x.theta_rad / deg);
+    }
+    const double force = sway.step(1e-3, rider_rng);
+    x = sim::rk4(
+        [&](const sim::PlantState& s) {
+          return sim::wip_derivative(s, {duty, force}, wp, &aux);
+        },
+        x, 1e-3);
+    sensors.sample(x.theta_rad, x.omega_rps, aux.accel_mps2, sensor_rng);
+    run.max_abs_theta_deg = std::max(run.max_abs_theta_deg, std::abs(x.theta_rad) / deg);
+  }
+  return run;
+}
+
+TEST(Lqg, BalancesTheNonlinearVehicleThroughTheSensorsFromFiveDegrees) {
+  const LqgRun r = lqg_closed_loop<double>(5, 10);
+  double late_ms = 0; // mean square of theta_ref - theta (eq. 23's error) over the last 5 s
+  const std::size_t half = r.e_deg.size() / 2;
+  for (std::size_t k = half; k < r.e_deg.size(); ++k) late_ms += r.e_deg[k] * r.e_deg[k];
+  late_ms /= static_cast<double>(r.e_deg.size() - half);
+  std::printf("max |theta| %.3g deg, max |duty| %.3g, RMS angle error over 5..10 s %.3g deg\n",
+              r.max_abs_theta_deg, r.max_abs_duty, std::sqrt(late_ms));
+  EXPECT_TRUE(r.all_valid);
+  EXPECT_LT(r.max_abs_theta_deg, 5.5); // no overshoot past the start worth the name
+  EXPECT_LT(std::sqrt(late_ms), 0.1);  // the rider sways; the lean follows the outer loop's
+}
+
+TEST(Lqg, FloatClosedLoopStaysNearDouble) {
+  const LqgRun d = lqg_closed_loop<double>(5, 5), f = lqg_closed_loop<float>(5, 5);
+  ASSERT_EQ(d.theta_deg.size(), f.theta_deg.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < d.theta_deg.size(); ++k)
+    worst = std::max(worst, std::abs(d.theta_deg[k] - f.theta_deg[k]));
+  std::printf("float vs double: largest angle difference %.3g deg over 5 s\n", worst);
+  EXPECT_TRUE(f.all_valid);
+  EXPECT_LT(worst, 0.02);
 }
 
 } // namespace
