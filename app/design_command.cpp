@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "design/lqr_design.hpp"
+#include "design/lqg_design.hpp"
 #include "sim/plant.hpp"
 
 namespace amlfc::app {
@@ -18,14 +18,20 @@ void add_design_command(CLI::App& root) {
   auto o = std::make_shared<Opts>();
   auto* lqr = design->add_subcommand(
       "lqr",
-      "Discrete LQR on the vehicle linearised at upright (state theta [rad], omega [rad/s], y [m],\n"
-      "v [m/s]; input duty): prints the zero-order-hold A and B at the control period, Q, R (Bryson's\n"
-      "rule), the gain K (duty = -K x) and the closed-loop poles.");
+      "The LQR baseline as the simulator runs it: a discrete LQR on the vehicle linearised at upright,\n"
+      "the rider's sway force and the outer loop's theta_ref (state theta [rad], omega [rad/s],\n"
+      "y_err [m], v [m/s], force [N], theta_ref [rad]; input duty), on the estimate of a steady-state\n"
+      "Kalman filter through the sensor path (the 4th-order Butterworth, gyro bias, ADC). Prints the\n"
+      "zero-order-hold A and B at the control period, Q, R (Bryson's rule), the gain K (duty = -K x),\n"
+      "its poles, the Kalman gain L, the estimator poles and the spectral radius of the linearised\n"
+      "closed loop of plant + sensor filters + controller.");
   lqr->add_option("--ts", o->ts_s, "Control period [s]")->check(CLI::Range(1e-4, 0.1))->capture_default_str();
   lqr->add_flag("--json", o->json, "Print the design as one JSON object");
   lqr->callback([o] {
-    const auto d = design::design_lqr(sim::WipParams{}, o->ts_s);
-    std::printf("%s\n", o->json ? design::lqr_design_json(d).c_str() : design::lqr_design_text(d).c_str());
+    design::LqgSetup setup;
+    setup.ts_s = o->ts_s;
+    const auto d = design::design_lqg(setup);
+    std::printf("%s\n", o->json ? design::lqg_design_json(d).c_str() : design::lqg_design_text(d).c_str());
   });
 }
 

@@ -13,7 +13,7 @@
 #include "amlfc/core/lqr.hpp"
 #include "amlfc/core/pid.hpp"
 #include "amlfc/core/pwm.hpp"
-#include "design/lqr_design.hpp"
+#include "design/lqg_design.hpp"
 #include "io/io.hpp"
 #include "sim/tune.hpp"
 
@@ -40,9 +40,7 @@ public:
         amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path},
         pid_p_(kind == ControllerKind::pid_tuned ? tuned_pid_params() : s.pid), afsmc_p_(afsmc_params(s)),
         afsmc_s_(core::initial_state(afsmc_p_)),
-        // LQR keeps its nominal design (default vehicle, 100 kg rider) whatever the scenario's rider.
-        lqr_p_(kind == ControllerKind::lqr ? design::lqr_params(design::design_lqr(WipParams{}, ts_s_))
-                                           : core::LqrParams<double>{}) {}
+        lqr_p_(kind == ControllerKind::lqr ? lqr_params(s) : core::LqgParams<double>{}) {}
 
   core::ControlOutput<double> step(const ControlInputs& in, Sample& row) {
     const core::FuzzySystem<double, 5, 5>* sys = &fuzzy_p_.sys;
@@ -65,9 +63,11 @@ public:
           core::AfsmcInput<double>{in.e_deg, in.de_dps, in.theta_deg, in.rate_dps, in.ref_accel_dps2}, ts_s_);
       break;
     case ControllerKind::lqr:
-      out = core::step(
-          lqr_p_, lqr_s_,
-          core::LqrInput<double>{in.theta_deg / kDegPerRad, in.rate_dps / kDegPerRad, in.y_err_m, in.v_mps});
+      // theta_ref is e + theta (to rounding): the LQR tracks the shared outer loop's lean, and eq. 23
+      // measures it against that same reference, as it does every other controller.
+      out = core::step(lqr_p_, lqr_s_,
+                       core::LqgInput<double>{in.theta_deg / kDegPerRad, in.rate_dps / kDegPerRad, in.y_err_m,
+                                              in.v_mps, (in.e_deg + in.theta_deg) / kDegPerRad});
       break;
     }
     for (std::size_t k = 0; k < 5; ++k) {
@@ -112,8 +112,22 @@ private:
   core::PidState<double> pid_s_;
   core::AfsmcParams<double> afsmc_p_;
   core::AfsmcState<double> afsmc_s_;
-  core::LqrParams<double> lqr_p_;
-  core::LqrState lqr_s_;
+  core::LqgParams<double> lqr_p_;
+  core::LqgState<double> lqr_s_;
+
+  /// LQR on a Kalman estimate through the sensor path (design::design_lqg). Vehicle and rider sway
+  /// are the nominal ones (100 kg rider) whatever the scenario's; what the board knows of itself
+  /// comes from the scenario: its sensors and filter, the outer loop it runs, its timing.
+  static core::LqgParams<double> lqr_params(const Scenario& s) {
+    design::LqgSetup setup;
+    setup.sensors = s.sensors;
+    setup.k_y_deg_per_m = s.outer.k_y_deg_per_m;
+    setup.k_v_deg_per_mps = s.outer.k_v_deg_per_mps;
+    setup.ref_filter_s = s.outer.ref_filter_s;
+    setup.ts_s = s.run.control_period_s;
+    setup.plant_dt_s = s.run.plant_dt_s;
+    return design::lqg_params(design::design_lqg(setup));
+  }
 
   static core::AfsmcParams<double> afsmc_params(const Scenario& s) {
     auto p = core::default_afsmc_params<double>();

@@ -95,12 +95,19 @@ TEST_F(Cli, DesignLqrPrintsAStableDesign) {
   const auto r = run("design lqr --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["k"].size(), 4u);
+  ASSERT_EQ(j["k"].size(), 11u);
   for (const auto& pole : j["closed_loop_poles"])
     EXPECT_LT(std::hypot(pole[0].get<double>(), pole[1].get<double>()), 1.0);
+  for (const auto& pole : j["observer"]["estimator_poles"])
+    EXPECT_LT(std::hypot(pole[0].get<double>(), pole[1].get<double>()), 1.0);
+  EXPECT_EQ(j["observer"]["l"].size(), 13u);
+  EXPECT_LT(j["closed_loop"]["spectral_radius"].get<double>(), 1.0);
+  EXPECT_LT(j["closed_loop"]["spectral_radius_rider_sweep"].get<double>(), 1.0);
+  EXPECT_GT(j["closed_loop"]["plant_only_gain_spectral_radius"].get<double>(), 1.0);
   const auto text = run("design lqr");
   EXPECT_EQ(text.code, 0);
-  EXPECT_NE(text.out.find("theta [rad]"), std::string::npos);
+  for (const char* s : {"theta [rad]", "Kalman gain", "spectral radius"})
+    EXPECT_NE(text.out.find(s), std::string::npos) << s;
   EXPECT_EQ(run("design lqr --ts 0").code, 2);
 }
 

@@ -187,6 +187,20 @@ TEST(Runner, RiderMassChangeChangesTheDynamics) {
   EXPECT_FALSE(r.metrics.fell);
 }
 
+TEST(Runner, LqrNeitherLimitCyclesNorFallsInAnyScenario) {
+  // The plant-only LQR saturated the drive for ~14.6 s of every 20 s run (RMS duty 0.70) against
+  // the sensor filters' delay; the LQG through the sensor path must not.
+  for (const auto& name : list_scenarios()) {
+    const auto m = run(load_scenario(name), ControllerKind::lqr, false).metrics;
+    EXPECT_FALSE(m.fell) << name;
+    EXPECT_LT(m.saturated_s, 0.5) << name;
+    EXPECT_LT(m.rms_duty, 0.2) << name;
+    if (name != "nonzero_initial") { // there the 5 degree start dominates eq. 23
+      EXPECT_LT(m.rmse_deg, 0.1) << name;
+    }
+  }
+}
+
 TEST(Runner, ControllerNamesRoundTrip) {
   for (auto kind : {ControllerKind::amlfc, ControllerKind::fuzzy, ControllerKind::pid,
                     ControllerKind::pid_tuned, ControllerKind::afsmc, ControllerKind::lqr})
