@@ -2,6 +2,7 @@
 // core must compile freestanding, without exceptions, RTTI or double promotion.
 #include "amlfc/core/amlfc.hpp"
 #include "amlfc/core/supervisor.hpp"
+#include "amlfc/core/lqr.hpp"
 
 using namespace amlfc::core;
 
@@ -37,4 +38,17 @@ extern "C" float supervisor_step(float dt_s, float theta_deg, float rate_dps, bo
   const auto out = step(kSupervisor, g_supervisor, in);
   *offset_deg = out.theta_ref_offset_deg;
   return out.duty;
+}
+
+// The LQR baseline's steps in float: full-state feedback and the LQG (Kalman estimate + integral).
+extern "C" float lqr_step(float theta_rad, float omega_rad_s, float y_m, float v_mps) {
+  static const LqrParams<float> p{{-17.0f, -4.0f, -0.9f, -2.5f}, 1.0f};
+  LqrState st;
+  return step(p, st, LqrInput<float>{theta_rad, omega_rad_s, y_m, v_mps}).u;
+}
+extern "C" float lqg_step(float theta_rad, float omega_rad_s, float y_err_m, float v_mps,
+                          float theta_ref_rad) {
+  static const LqgParams<float> p{}; // the host computes the matrices; zeros still exercise the arithmetic
+  static LqgState<float> st;
+  return step(p, st, LqgInput<float>{theta_rad, omega_rad_s, y_err_m, v_mps, theta_ref_rad}).u;
 }

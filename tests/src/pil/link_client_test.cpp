@@ -70,7 +70,9 @@ TEST(LinkClient, FloatTwinOfEveryControllerStaysCloseToTheHostDoubleRun) {
   // The target has no supervisor yet (docs/FIRMWARE.md); without the pushback the host's
   // supervisor only passes the duty on, since nothing faults in balance.
   s.supervisor.pushback_deg = 0;
-  for (const char* name : {"amlfc", "fuzzy", "pid", "pid-tuned", "afsmc", "lqr"}) {
+  // Not lqr: the host's LQR baseline is now the LQG through the sensor path (src/design/lqg_design),
+  // while the target still runs the full-state LQR gain; porting the LQG is open (docs/FIRMWARE.md).
+  for (const char* name : {"amlfc", "fuzzy", "pid", "pid-tuned", "afsmc"}) {
     const auto kind = sim::parse_controller(name);
     const auto f = run_local(s, kind);
     const auto d = sim::run(s, kind, true);
