@@ -252,7 +252,8 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
                                  {"sensor_fault", EventType::sensor_fault},
                                  {"rider_mass", EventType::rider_mass}},
                                 "an event type");
-  for (const auto& [k, n] : t) {
+  for (const auto& [k, node] : t) {
+    const toml::node& n = node; // a lambda cannot capture a structured binding before clang 16
     const std::string key(k.str());
     const std::string name = where + "." + key;
     auto in = [&](double lo, double hi, const char* unit) { return r.in_range(n, name, lo, hi, unit); };
