@@ -14,6 +14,7 @@ endif()
 
 option(AMLFC_BUILD_TESTS "Build the tests" ON)
 option(AMLFC_BUILD_BENCH "Build the benchmarks" OFF)
+option(AMLFC_BUILD_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang)" OFF)
 
 set(AMLFC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast)
 
@@ -65,4 +66,7 @@ if(AMLFC_BUILD_TESTS)
 endif()
 if(AMLFC_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(AMLFC_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
