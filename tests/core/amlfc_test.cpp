@@ -220,6 +220,24 @@ TEST(Amlfc, ParameterFaultNbMeanAndWidthZeroIsAbsorbed) {
   EXPECT_TRUE(invariants_hold(p, st));
 }
 
+TEST(Amlfc, AnInfiniteMeanIsRepairedAtTheNextStep) {
+  // Found by fuzz/controller_fuzz.cpp (corpus entry regress-amlfc-infinite-mean, the last DE mean
+  // set to -inf): an infinite mean was not seen as broken, and every step returned
+  // non_finite_input from then on.
+  const auto p = default_amlfc_params<double>();
+  for (const double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()})
+    for (std::size_t k = 0; k < 5; ++k) {
+      auto st = initial_state(p);
+      st.sys.e.mean[k] = bad;
+      Tel tel;
+      const auto out = step(p, st, 0.0, 0.0, &tel);
+      EXPECT_TRUE(tel.repaired) << "mean " << k << " = " << bad;
+      EXPECT_TRUE(out.valid()) << "mean " << k << " = " << bad;
+      EXPECT_TRUE(invariants_hold(p, st));
+      EXPECT_EQ(st.sys.e.mean[k], p.initial.e.mean[k]); // back to its initial value
+    }
+}
+
 TEST(Amlfc, ZeroErrorAppliesNoUpdate) {
   // e = 0 makes eq. 14's bound 0: no positive rate satisfies it, so nothing may change.
   const auto p = default_amlfc_params<double>();

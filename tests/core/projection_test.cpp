@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 namespace amlfc::core {
@@ -90,6 +91,20 @@ TEST(Projection, CrowdedMeansAtTheUpperBoundKeepTheGap) {
   EXPECT_TRUE(satisfies(g, kBounds));
   EXPECT_DOUBLE_EQ(g.mean[4], 10.0);
   EXPECT_NEAR(g.mean[0], 8.0, 1e-12);
+}
+
+TEST(Projection, AnInfiniteMeanNeverSatisfiesTheBounds) {
+  // Found by fuzz/controller_fuzz.cpp: next to an infinite mean the rounding tolerance of the gap
+  // test was infinite too, so a mean set to -inf (or +inf) passed satisfies() and AMLFC never
+  // repaired it: the clamp to [m_0, m_4] then turned every input into -inf, and every step after
+  // returned non_finite_input.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < 5; ++k)
+    for (const double bad : {kInf, -kInf}) {
+      GaussianBank<double, 5> g{{-5, -2.5, 0, 2.5, 5}, {1.5, 1.5, 1.5, 1.5, 1.5}};
+      g.mean[k] = bad;
+      EXPECT_FALSE(satisfies(g, kBounds)) << "mean " << k << " = " << bad;
+    }
 }
 
 TEST(Projection, FeasibilityNeedsRoomForTheGaps) {

@@ -29,7 +29,9 @@ namespace detail {
 template <typename T> inline bool gap_ok(T a, T b, T gap) {
   if (b - a >= gap) return true; // the usual case, and the tolerance below is never negative
   const T mag = (a < T(0) ? -a : a) > (b < T(0) ? -b : b) ? (a < T(0) ? -a : a) : (b < T(0) ? -b : b);
-  return b - a >= gap - T(8) * std::numeric_limits<T>::epsilon() * (mag > gap ? mag : gap);
+  // Next to an infinite mean the tolerance would be infinite too and accept anything.
+  return mag < std::numeric_limits<T>::infinity() &&
+         b - a >= gap - T(8) * std::numeric_limits<T>::epsilon() * (mag > gap ? mag : gap);
 }
 } // namespace detail
 
