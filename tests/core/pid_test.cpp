@@ -65,6 +65,24 @@ TEST(Pid, NonFiniteInputOrStepIsInvalidAndLeavesTheStateAlone) {
   EXPECT_FALSE(valid_params(bad));
 }
 
+TEST(Pid, OpposingTermsThatOverflowGiveAFlaggedZeroNotNaN) {
+  // Found by fuzz/controller_fuzz.cpp (corpus entry regress-pid-inf-minus-inf): valid but huge
+  // gains on finite inputs made kp e = -inf and kd de = +inf, and the clamp passed their NaN sum
+  // through with status ok.
+  PidParams<double> p;
+  p.kp = p.kd = 1e300;
+  ASSERT_TRUE(valid_params(p));
+  PidState<double> st;
+  const auto out = step(p, st, -1e10, 1e10, 0.01);
+  EXPECT_EQ(out.status, Status::non_finite_output);
+  EXPECT_EQ(out.u, 0.0);
+  EXPECT_EQ(st.integral, 0.0);
+  // One infinite term alone is a saturation, not an error.
+  const auto sat = step(p, st, 1e10, 0.0, 0.01);
+  EXPECT_TRUE(sat.valid());
+  EXPECT_EQ(sat.u, p.u_max);
+}
+
 TEST(Pid, ThePaperGainsBalanceTheLinearisedPendulum) {
   for (double theta0 : {0.0, 5.0}) {
     const PidParams<double> p;

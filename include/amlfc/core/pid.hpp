@@ -33,7 +33,8 @@ template <typename T> inline bool valid_params(const PidParams<T>& p) {
 /// One step of dt_s seconds. Anti-windup by conditional integration: the integral moves only if
 /// the unsaturated output is inside ±u_max, or if the error pulls it back out of saturation; it
 /// is also held within ±i_limit. A non-finite input or dt leaves the state alone and returns
-/// status non_finite_input with U = 0.
+/// status non_finite_input with U = 0; terms that overflow with opposite signs (huge gains on huge
+/// inputs: inf - inf) give non_finite_output with U = 0 (one infinite term alone saturates).
 template <typename T>
 inline ControlOutput<T> step(const PidParams<T>& p, PidState<T>& st, T e_deg, T de_dps, T dt_s,
                              PidTelemetry<T>* tel = nullptr) {
@@ -47,6 +48,7 @@ inline ControlOutput<T> step(const PidParams<T>& p, PidState<T>& st, T e_deg, T 
   const bool integrate = inside || unwinding;
   if (integrate) st.integral = trial_i;
   const T raw = pd + p.ki * st.integral;
+  if (std::isnan(raw)) return {T(0), Status::non_finite_output}; // the clamp would pass a NaN on
   const T u = detail::clamp(raw, -p.u_max, p.u_max);
   if (tel) *tel = {p.kp * e_deg, p.ki * st.integral, p.kd * de_dps, raw != u, integrate};
   return {u, Status::ok};
