@@ -113,5 +113,19 @@ TEST(Projection, FeasibilityNeedsRoomForTheGaps) {
   EXPECT_FALSE(feasible(SetBounds<double>{0.5, -10.0, 10.0, 0.0, 10.0}, 5));
 }
 
+TEST(Projection, FeasibilityNeedsAGapWiderThanTheRoundingOfTheMeans) {
+  // Found by fuzz/controller_fuzz.cpp (corpus entry regress-amlfc-gap-below-rounding): in float,
+  // a gap of 2 next to a bound of -1e37 is below one ulp, so the projection put every mean on
+  // the same value, which satisfies() forgave as rounding and validate() refused.
+  const SetBounds<float> huge{2.0f, -1e37f, 40.0f, 1.0f, 40.0f};
+  GaussianBank<float, 5> g{{-3e37f, -2e37f, -1e37f, 0.0f, 10.0f}, {6, 6, 6, 6, 6}};
+  project(g, huge);
+  EXPECT_EQ(g.mean[0], g.mean[1]); // what such bounds do
+  EXPECT_FALSE(feasible(huge, 5));
+  // The same gap at the default magnitude is fine, in float and in double.
+  EXPECT_TRUE(feasible(SetBounds<float>{2.0f, -40.0f, 40.0f, 1.0f, 40.0f}, 5));
+  EXPECT_TRUE(feasible(SetBounds<double>{1e-6, -10.0, 10.0, 0.25, 10.0}, 5));
+}
+
 } // namespace
 } // namespace amlfc::core

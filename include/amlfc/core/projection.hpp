@@ -16,11 +16,14 @@ template <typename T> struct SetBounds {
   T width_max = T(0); // >= width_min
 };
 
-/// Whether N means can fit: (N - 1) gaps between mean_lo and mean_hi.
+/// Whether N means can fit: (N - 1) gaps between mean_lo and mean_hi, each gap wider than the
+/// rounding that satisfies() forgives at that magnitude (below it, means a gap apart could be equal).
 template <typename T> constexpr bool feasible(const SetBounds<T>& b, std::size_t n) {
+  const T lo = b.mean_lo < T(0) ? -b.mean_lo : b.mean_lo, hi = b.mean_hi < T(0) ? -b.mean_hi : b.mean_hi;
   return std::isfinite(b.min_gap) && std::isfinite(b.mean_lo) && std::isfinite(b.mean_hi) &&
          std::isfinite(b.width_min) && std::isfinite(b.width_max) && b.min_gap > T(0) && b.width_min > T(0) &&
-         b.width_max >= b.width_min && b.mean_hi - b.mean_lo >= T(n - 1) * b.min_gap;
+         b.width_max >= b.width_min && b.mean_hi - b.mean_lo >= T(n - 1) * b.min_gap &&
+         b.min_gap > T(16) * std::numeric_limits<T>::epsilon() * (lo > hi ? lo : hi);
 }
 
 namespace detail {
