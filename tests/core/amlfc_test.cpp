@@ -33,6 +33,23 @@ TEST(Amlfc, DefaultParamsAreValidAndStartAtThePaperRates) {
   EXPECT_FALSE(valid_params(bad));
 }
 
+TEST(Amlfc, AnEtaWhoseHalfUnderflowsIsRefused) {
+  // Found by fuzz/controller_fuzz.cpp (corpus entry regress-amlfc-eta-underflow): at p_e = 0 the
+  // bound of eq. 14 is +inf, and with eta = the smallest subnormal eta / 2 rounds to 0, so the
+  // rate became 0 x inf = NaN.
+  auto p = default_amlfc_params<double>();
+  p.eta_m = std::numeric_limits<double>::denorm_min();
+  EXPECT_FALSE(valid_params(p));
+  p.eta_m = 1.0;
+  p.eta_v = std::numeric_limits<double>::denorm_min();
+  EXPECT_FALSE(valid_params(p));
+  p.eta_v = 2 * std::numeric_limits<double>::denorm_min(); // tiny, but half of it is not 0
+  ASSERT_TRUE(valid_params(p));
+  auto st = initial_state(p);
+  step(p, st, 0.0, 0.0);
+  EXPECT_TRUE(std::isfinite(st.beta_v));
+}
+
 TEST(Amlfc, OutputIsTheFixedControllersBeforeAnyAdaptation) {
   const auto p = default_amlfc_params<double>();
   auto st = initial_state(p);

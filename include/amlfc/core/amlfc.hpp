@@ -66,6 +66,8 @@ template <typename T, std::size_t NE, std::size_t NDE> struct AmlfcTelemetry {
 template <typename T, std::size_t NE, std::size_t NDE>
 inline bool valid_params(const AmlfcParams<T, NE, NDE>& p) {
   auto in_open = [](T x, T lo, T hi) { return std::isfinite(x) && x > lo && x < hi; };
+  // eta / 2 multiplies eq. 14's bound, +inf at p_e = 0: a half that underflows to 0 would give NaN.
+  if (!(p.eta_m * T(0.5) > T(0)) || !(p.eta_v * T(0.5) > T(0))) return false;
   return validate(p.initial) == Status::ok && std::isfinite(p.tau_p_s) && p.tau_p_s >= T(0) &&
          in_open(p.eta_m, T(0), T(2)) && in_open(p.eta_v, T(0), T(2)) && std::isfinite(p.beta_init) &&
          p.beta_init > T(0) && std::isfinite(p.beta_max) && p.beta_max >= p.beta_init &&
