@@ -8,20 +8,36 @@ endif()
 
 # Every finding aborts (no recovery), so libFuzzer keeps the input that caused it.
 set(AMLFC_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+# The core's `&` on bools is deliberate (branch-free invariant checks, projection.hpp); GCC does
+# not warn about it, clang does.
+set(AMLFC_FUZZ_WARNINGS ${AMLFC_WARNINGS} -Wno-bitwise-instead-of-logical)
 
-# The host library is instrumented as well: the parsers under test live there, and libFuzzer needs
-# their coverage. The command line links it too, so it gets the runtimes.
-target_compile_options(amlfc_host PUBLIC -fsanitize=fuzzer-no-link ${AMLFC_FUZZ_SANITIZERS})
-target_link_options(amlfc_host INTERFACE ${AMLFC_FUZZ_SANITIZERS})
+# The host code under test, instrumented so that libFuzzer sees its coverage: the parsers and what
+# they reach, not the simulator's runner, tuner or LQR design (a smaller, faster build).
+file(GLOB AMLFC_FUZZ_FIS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/fis/*.cpp)
+file(GLOB AMLFC_FUZZ_SCENARIO_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.toml)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+          -DDIR=${PROJECT_SOURCE_DIR}/scenarios -DFUNC=builtin_scenarios
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${AMLFC_FUZZ_SCENARIO_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake)
+add_library(amlfc_fuzz_host STATIC ${AMLFC_FUZZ_FIS_SOURCES} ${PROJECT_SOURCE_DIR}/src/io/io.cpp
+            ${PROJECT_SOURCE_DIR}/src/sim/scenario.cpp ${PROJECT_SOURCE_DIR}/src/sim/plant.cpp
+            ${PROJECT_SOURCE_DIR}/src/sim/sensors.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
+target_include_directories(amlfc_fuzz_host PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(amlfc_fuzz_host PUBLIC amlfc_core tomlplusplus::tomlplusplus Eigen3::Eigen)
+target_compile_options(amlfc_fuzz_host PRIVATE -fsanitize=fuzzer-no-link ${AMLFC_FUZZ_SANITIZERS}
+                                               ${AMLFC_FUZZ_WARNINGS})
 
 set(AMLFC_FUZZERS fis scenario controller)
 foreach(name ${AMLFC_FUZZERS})
   add_executable(${name}_fuzz ${name}_fuzz.cpp)
-  target_compile_options(${name}_fuzz PRIVATE -fsanitize=fuzzer ${AMLFC_FUZZ_SANITIZERS} ${AMLFC_WARNINGS})
+  target_compile_options(${name}_fuzz PRIVATE -fsanitize=fuzzer ${AMLFC_FUZZ_SANITIZERS} ${AMLFC_FUZZ_WARNINGS})
   target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer ${AMLFC_FUZZ_SANITIZERS})
 endforeach()
-target_link_libraries(fis_fuzz PRIVATE amlfc_host)
-target_link_libraries(scenario_fuzz PRIVATE amlfc_host)
+target_link_libraries(fis_fuzz PRIVATE amlfc_fuzz_host)
+target_link_libraries(scenario_fuzz PRIVATE amlfc_fuzz_host)
 target_link_libraries(controller_fuzz PRIVATE amlfc_core) # the core alone: no host code to link
 
 list(TRANSFORM AMLFC_FUZZERS APPEND _fuzz OUTPUT_VARIABLE AMLFC_FUZZ_TARGETS)
