@@ -3,18 +3,22 @@
 
 BUILD      ?= build
 BENCH_BUILD ?= build-bench
+ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 AMLFC      := $(BUILD)/amlfc
 
-# What the build, the tests (fuzzylite as oracle, the Cortex-M4F compile check) and the
-# benchmarks need, by Debian package name.
+# What the build, the tests (fuzzylite as oracle, the Cortex-M4F compile check), the benchmarks
+# and the fuzzers (clang with its libFuzzer and sanitizer runtimes, llvm-symbolizer for readable
+# reports) need, by Debian package name.
 DEB_PACKAGES := cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
                 libfuzzylite-dev libtomlplusplus-dev libeigen3-dev nlohmann-json3-dev \
-                gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+                gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib \
+                clang libclang-rt-dev llvm
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build demo test bench format clean
+.PHONY: all deps build demo test bench sanitize fuzz-build fuzz fuzz-merge format clean
 
 all: build
 
@@ -47,8 +51,52 @@ bench: deps
 	cmake --build $(BENCH_BUILD) -j $(JOBS)
 	$(BENCH_BUILD)/bench/amlfc_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
+# The whole test suite built with GCC's AddressSanitizer and UndefinedBehaviorSanitizer: the first
+# report fails its test. fuzzylite (the oracle) is Debian's uninstrumented library, which ASan
+# tolerates; the Cortex-M4F check is a cross-compile and runs no sanitizer.
+SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+sanitize: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	      -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)"
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:strict_init_order=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer harnesses of fuzz/ (clang): each runs FUZZ_SECONDS on fuzz/corpus/<harness>/, writes
+# the new inputs it finds to $(FUZZ_BUILD)/corpus/<harness>/ (not the repo: `make fuzz-merge`
+# adds those that bring new coverage to fuzz/corpus/), and fails on the first finding, kept in
+# $(FUZZ_BUILD)/findings/. Replay one with $(FUZZ_BUILD)/fuzz/<harness>_fuzz FILE.
+FUZZ_SECONDS ?= 60
+FUZZERS      := fis scenario controller
+FUZZ_FLAGS    = -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+fuzz-build: deps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+	      -DAMLFC_BUILD_TESTS=OFF -DAMLFC_BUILD_FUZZ=ON
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
+
+fuzz: fuzz-build
+	@mkdir -p $(FUZZ_BUILD)/findings; \
+	for f in $(FUZZERS); do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$f; \
+	  dict=""; [ -f fuzz/$$f.dict ] && dict="-dict=fuzz/$$f.dict"; \
+	  echo "fuzz $$f: $(FUZZ_SECONDS) s (log: $(FUZZ_BUILD)/$$f.log)"; \
+	  if ! $(FUZZ_BUILD)/fuzz/$${f}_fuzz $(FUZZ_FLAGS) $$dict -artifact_prefix=$(FUZZ_BUILD)/findings/$$f- \
+	       $(FUZZ_BUILD)/corpus/$$f fuzz/corpus/$$f > $(FUZZ_BUILD)/$$f.log 2>&1; then \
+	    grep -v '^#[0-9]' $(FUZZ_BUILD)/$$f.log | tail -n 60; \
+	    echo "fuzz $$f: FINDING, input kept in $(FUZZ_BUILD)/findings/"; exit 1; \
+	  fi; \
+	  grep -E '^#[0-9]+.*DONE|^stat::number_of_executed_units' $(FUZZ_BUILD)/$$f.log; \
+	done; \
+	echo "fuzz: $(words $(FUZZERS)) passed, 0 failed"
+
+fuzz-merge: fuzz-build
+	for f in $(FUZZERS); do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$f && \
+	  $(FUZZ_BUILD)/fuzz/$${f}_fuzz -merge=1 fuzz/corpus/$$f $(FUZZ_BUILD)/corpus/$$f || exit 1; \
+	done
+
 format:
 	clang-format -i $$(git ls-files '*.hpp' '*.cpp')
 
 clean:
-	rm -rf $(BUILD) $(BENCH_BUILD)
+	rm -rf $(BUILD) $(BENCH_BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)
