@@ -89,10 +89,11 @@ fuzz: fuzz-build
 	done; \
 	echo "fuzz: $(words $(FUZZERS)) passed, 0 failed"
 
+# New edges only (-use_counters=0): hit counts would keep ten times the files.
 fuzz-merge: fuzz-build
 	for f in $(FUZZERS); do \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$f && \
-	  $(FUZZ_BUILD)/fuzz/$${f}_fuzz -merge=1 fuzz/corpus/$$f $(FUZZ_BUILD)/corpus/$$f || exit 1; \
+	  $(FUZZ_BUILD)/fuzz/$${f}_fuzz -merge=1 -use_counters=0 fuzz/corpus/$$f $(FUZZ_BUILD)/corpus/$$f || exit 1; \
 	done
 
 format:
