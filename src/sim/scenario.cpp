@@ -301,7 +301,8 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
                                  {"rider_off", EventType::rider_off},
                                  {"current_limit", EventType::current_limit}},
                                 "an event type");
-  for (const auto& [k, n] : t) {
+  for (const auto& [k, node] : t) {
+    const toml::node& n = node; // a lambda cannot capture a structured binding before clang 16
     const std::string key(k.str());
     const std::string name = where + "." + key;
     auto in = [&](double lo, double hi, const char* unit) { return r.in_range(n, name, lo, hi, unit); };

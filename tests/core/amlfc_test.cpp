@@ -33,6 +33,23 @@ TEST(Amlfc, DefaultParamsAreValidAndStartAtThePaperRates) {
   EXPECT_FALSE(valid_params(bad));
 }
 
+TEST(Amlfc, AnEtaWhoseHalfUnderflowsIsRefused) {
+  // Found by fuzz/controller_fuzz.cpp (corpus entry regress-amlfc-eta-underflow): at p_e = 0 the
+  // bound of eq. 14 is +inf, and with eta = the smallest subnormal eta / 2 rounds to 0, so the
+  // rate became 0 x inf = NaN.
+  auto p = default_amlfc_params<double>();
+  p.eta_m = std::numeric_limits<double>::denorm_min();
+  EXPECT_FALSE(valid_params(p));
+  p.eta_m = 1.0;
+  p.eta_v = std::numeric_limits<double>::denorm_min();
+  EXPECT_FALSE(valid_params(p));
+  p.eta_v = 2 * std::numeric_limits<double>::denorm_min(); // tiny, but half of it is not 0
+  ASSERT_TRUE(valid_params(p));
+  auto st = initial_state(p);
+  step(p, st, 0.0, 0.0);
+  EXPECT_TRUE(std::isfinite(st.beta_v));
+}
+
 TEST(Amlfc, OutputIsTheFixedControllersBeforeAnyAdaptation) {
   const auto p = default_amlfc_params<double>();
   auto st = initial_state(p);
@@ -222,6 +239,24 @@ TEST(Amlfc, ParameterFaultNbMeanAndWidthZeroIsAbsorbed) {
   step(p, st, 0.5, 0.5, &tel);
   EXPECT_TRUE(tel.repaired);
   EXPECT_TRUE(invariants_hold(p, st));
+}
+
+TEST(Amlfc, AnInfiniteMeanIsRepairedAtTheNextStep) {
+  // Found by fuzz/controller_fuzz.cpp (corpus entry regress-amlfc-infinite-mean, the last DE mean
+  // set to -inf): an infinite mean was not seen as broken, and every step returned
+  // non_finite_input from then on.
+  const auto p = default_amlfc_params<double>();
+  for (const double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()})
+    for (std::size_t k = 0; k < 5; ++k) {
+      auto st = initial_state(p);
+      st.sys.e.mean[k] = bad;
+      Tel tel;
+      const auto out = step(p, st, 0.0, 0.0, &tel);
+      EXPECT_TRUE(tel.repaired) << "mean " << k << " = " << bad;
+      EXPECT_TRUE(out.valid()) << "mean " << k << " = " << bad;
+      EXPECT_TRUE(invariants_hold(p, st));
+      EXPECT_EQ(st.sys.e.mean[k], p.initial.e.mean[k]); // back to its initial value
+    }
 }
 
 TEST(Amlfc, ZeroErrorAppliesNoUpdate) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 namespace amlfc::core {
@@ -92,10 +93,38 @@ TEST(Projection, CrowdedMeansAtTheUpperBoundKeepTheGap) {
   EXPECT_NEAR(g.mean[0], 8.0, 1e-12);
 }
 
+TEST(Projection, AnInfiniteMeanNeverSatisfiesTheBounds) {
+  // Found by fuzz/controller_fuzz.cpp: next to an infinite mean the rounding tolerance of the gap
+  // test was infinite too, so a mean set to -inf (or +inf) passed satisfies() and AMLFC never
+  // repaired it: the clamp to [m_0, m_4] then turned every input into -inf, and every step after
+  // returned non_finite_input.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < 5; ++k)
+    for (const double bad : {kInf, -kInf}) {
+      GaussianBank<double, 5> g{{-5, -2.5, 0, 2.5, 5}, {1.5, 1.5, 1.5, 1.5, 1.5}};
+      g.mean[k] = bad;
+      EXPECT_FALSE(satisfies(g, kBounds)) << "mean " << k << " = " << bad;
+    }
+}
+
 TEST(Projection, FeasibilityNeedsRoomForTheGaps) {
   EXPECT_TRUE(feasible(kBounds, 5));
   EXPECT_FALSE(feasible(SetBounds<double>{6.0, -10.0, 10.0, 0.25, 10.0}, 5));
   EXPECT_FALSE(feasible(SetBounds<double>{0.5, -10.0, 10.0, 0.0, 10.0}, 5));
+}
+
+TEST(Projection, FeasibilityNeedsAGapWiderThanTheRoundingOfTheMeans) {
+  // Found by fuzz/controller_fuzz.cpp (corpus entry regress-amlfc-gap-below-rounding): in float,
+  // a gap of 2 next to a bound of -1e37 is below one ulp, so the projection put every mean on
+  // the same value, which satisfies() forgave as rounding and validate() refused.
+  const SetBounds<float> huge{2.0f, -1e37f, 40.0f, 1.0f, 40.0f};
+  GaussianBank<float, 5> g{{-3e37f, -2e37f, -1e37f, 0.0f, 10.0f}, {6, 6, 6, 6, 6}};
+  project(g, huge);
+  EXPECT_EQ(g.mean[0], g.mean[1]); // what such bounds do
+  EXPECT_FALSE(feasible(huge, 5));
+  // The same gap at the default magnitude is fine, in float and in double.
+  EXPECT_TRUE(feasible(SetBounds<float>{2.0f, -40.0f, 40.0f, 1.0f, 40.0f}, 5));
+  EXPECT_TRUE(feasible(SetBounds<double>{1e-6, -10.0, 10.0, 0.25, 10.0}, 5));
 }
 
 } // namespace
