@@ -5,7 +5,24 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+#include <vector>
+
 namespace amlfc::app {
+
+/// "a,b,,c" -> {"a", "b", "c"}: the comma-separated lists of --scenarios, --controllers.
+inline std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const auto comma = list.find(',', start);
+    const auto item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
 
 void add_fis_commands(CLI::App& root);
 void add_demo_command(CLI::App& root);

@@ -10,23 +10,6 @@
 #include "sim/compare.hpp"
 
 namespace amlfc::app {
-namespace {
-
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const auto comma = list.find(',', start);
-    const auto item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (!item.empty()) out.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-} // namespace
-
 void add_compare_command(CLI::App& root) {
   struct Opts {
     std::string scenarios, controllers = "amlfc,fuzzy,pid,afsmc,lqr,pid-tuned", out, sweep;
@@ -66,18 +49,18 @@ void add_compare_command(CLI::App& root) {
       ->type_name("WHAT");
   cmd->callback([o] {
     if (!o->sweep.empty()) {
-      const auto scen =
-          o->scenarios.empty() ? std::vector<std::string>{"balance", "move_forward"} : split(o->scenarios);
+      const auto scen = o->scenarios.empty() ? std::vector<std::string>{"balance", "move_forward"}
+                                             : split_list(o->scenarios);
       std::vector<sim::ControllerKind> ctl;
-      for (const auto& name : split(o->controllers)) ctl.push_back(sim::parse_controller(name));
+      for (const auto& name : split_list(o->controllers)) ctl.push_back(sim::parse_controller(name));
       const auto sw = sim::rider_sweep(scen, ctl);
       std::printf("%s",
                   o->json ? (sim::rider_sweep_json(sw) + "\n").c_str() : sim::rider_sweep_text(sw).c_str());
       return;
     }
-    const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split(o->scenarios);
+    const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split_list(o->scenarios);
     std::vector<sim::ControllerKind> controllers;
-    for (const auto& name : split(o->controllers)) controllers.push_back(sim::parse_controller(name));
+    for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
     if (scenarios.empty() || controllers.empty())
       throw io::InputError("amlfc compare", 0, "give at least one scenario and one controller");
     const auto result = sim::compare(scenarios, controllers, !o->out.empty(), o->seeds);

@@ -11,23 +11,6 @@
 #include "sim/compare.hpp"
 
 namespace amlfc::app {
-namespace {
-
-std::vector<std::string> split_list(const std::string& list) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const auto comma = list.find(',', start);
-    const auto item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (!item.empty()) out.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-} // namespace
-
 void add_report_command(CLI::App& root) {
   struct Opts {
     std::string out = "report.html", from, scenarios, controllers = "amlfc,fuzzy,pid,afsmc,lqr,pid-tuned";

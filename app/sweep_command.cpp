@@ -25,19 +25,6 @@
 namespace amlfc::app {
 namespace {
 
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const auto comma = list.find(',', start);
-    const auto item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (!item.empty()) out.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 /// The results file, open for appending and locked against a second writer.
 class Appender {
 public:
@@ -228,7 +215,8 @@ void add_sweep_command(CLI::App& root) {
       throw io::InputError("amlfc sweep", 0, "--out FILE.jsonl is required (a file, to resume from)");
     sim::SweepSpec spec;
     spec.scenario = o->scenario;
-    for (const auto& name : split(o->controllers)) spec.controllers.push_back(sim::parse_controller(name));
+    for (const auto& name : split_list(o->controllers))
+      spec.controllers.push_back(sim::parse_controller(name));
     spec.sets = o->sets;
     spec.samples = o->samples;
     spec.seed = o->seed;
