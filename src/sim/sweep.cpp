@@ -340,14 +340,24 @@ void run_rows(const SweepPlan& plan, std::span<const std::size_t> rows, unsigned
     while (!stop.load()) {
       const std::size_t i = next.fetch_add(1);
       if (i >= rows.size()) return;
+      std::string line;
       try {
-        const std::string line = row_line(plan, rows[i]);
-        const std::lock_guard<std::mutex> lock(mutex);
-        done(rows[i], line);
+        line = row_line(plan, rows[i]);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();
         stop = true;
+        return;
+      }
+      // `stop` is set before the lock is released, so no row reaches `done` after a failed one.
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (stop) return;
+      try {
+        done(rows[i], line);
+      } catch (...) {
+        if (!error) error = std::current_exception();
+        stop = true;
+        return;
       }
     }
   };

@@ -282,7 +282,7 @@ TEST(SweepRun, AFailingSinkStopsTheThreadsAndIsRethrown) {
                           if (++calls == 3) throw std::runtime_error("disk full");
                         }),
                std::runtime_error);
-  EXPECT_LT(calls, 10u); // the other thread stopped after its row in flight
+  EXPECT_EQ(calls, 3u); // no row reaches the sink after the failed one, whatever the scheduling
 }
 
 // --- files ----------------------------------------------------------------------------------
