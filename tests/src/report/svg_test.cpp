@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <regex>
 
 namespace amlfc::report {
 namespace {
@@ -20,16 +19,36 @@ std::size_t count(const std::string& text, const std::string& what) {
   return n;
 }
 
-/// The coordinate pairs of every <path class="series"> in an SVG, per path.
+/// The coordinate pairs of every <path class="series"> in an SVG, per path. Plain scanning:
+/// libstdc++'s std::regex recurses once per character and overflows the stack on long paths.
 std::vector<std::vector<std::pair<double, double>>> series_points(const std::string& svg) {
   std::vector<std::vector<std::pair<double, double>>> out;
-  const std::regex path_re("<path class=\"series\"[^>]* d=\"([^\"]*)\"");
-  const std::regex pair_re("(-?[0-9.]+),(-?[0-9.]+)");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), path_re); it != std::sregex_iterator(); ++it) {
-    const std::string d = (*it)[1];
+  const std::string open = "<path class=\"series\"";
+  for (auto at = svg.find(open); at != std::string::npos; at = svg.find(open, at + open.size())) {
+    const auto end_tag = svg.find('>', at);
+    const auto d_at = svg.find(" d=\"", at);
+    if (d_at == std::string::npos || d_at > end_tag) continue;
+    const auto d_end = svg.find('"', d_at + 4);
+    const std::string d = svg.substr(d_at + 4, d_end - d_at - 4);
     auto& pts = out.emplace_back();
-    for (auto p = std::sregex_iterator(d.begin(), d.end(), pair_re); p != std::sregex_iterator(); ++p)
-      pts.emplace_back(std::stod((*p)[1]), std::stod((*p)[2]));
+    // Pairs "x,y" separated by path commands (M, L) and spaces.
+    std::size_t i = 0;
+    auto number = [&](double& v) {
+      const auto start = i;
+      while (i < d.size() && (d[i] == '-' || d[i] == '.' || (d[i] >= '0' && d[i] <= '9'))) ++i;
+      if (i == start) return false;
+      v = std::stod(d.substr(start, i - start));
+      return true;
+    };
+    while (i < d.size()) {
+      double x = 0, y = 0;
+      if (number(x) && i < d.size() && d[i] == ',') {
+        ++i;
+        if (number(y)) pts.emplace_back(x, y);
+      } else {
+        ++i;
+      }
+    }
   }
   return out;
 }
