@@ -15,16 +15,23 @@ set(AMLFC_FUZZ_WARNINGS ${AMLFC_WARNINGS} -Wno-bitwise-instead-of-logical)
 # The host code under test, instrumented so that libFuzzer sees its coverage: the parsers and what
 # they reach, not the simulator's runner, tuner or LQR design (a smaller, faster build).
 file(GLOB AMLFC_FUZZ_FIS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/fis/*.cpp)
-file(GLOB AMLFC_FUZZ_SCENARIO_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.toml)
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
-  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
-          -DDIR=${PROJECT_SOURCE_DIR}/scenarios -DFUNC=builtin_scenarios
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
-  DEPENDS ${AMLFC_FUZZ_SCENARIO_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake)
+# The built-in scenarios and fault scenarios, embedded as in the main build.
+foreach(entry scenarios:scenarios faults:scenarios/faults)
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 kind)
+  list(GET parts 1 dir)
+  file(GLOB files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.toml)
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_${kind}.cpp
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/builtin_${kind}.cpp
+            -DDIR=${PROJECT_SOURCE_DIR}/${dir} -DFUNC=builtin_${kind}
+            -P ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+    DEPENDS ${files} ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake)
+endforeach()
 add_library(amlfc_fuzz_host STATIC ${AMLFC_FUZZ_FIS_SOURCES} ${PROJECT_SOURCE_DIR}/src/io/io.cpp
             ${PROJECT_SOURCE_DIR}/src/sim/scenario.cpp ${PROJECT_SOURCE_DIR}/src/sim/plant.cpp
-            ${PROJECT_SOURCE_DIR}/src/sim/sensors.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
+            ${PROJECT_SOURCE_DIR}/src/sim/sensors.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+            ${CMAKE_CURRENT_BINARY_DIR}/builtin_faults.cpp)
 target_include_directories(amlfc_fuzz_host PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(amlfc_fuzz_host PUBLIC amlfc_core tomlplusplus::tomlplusplus Eigen3::Eigen)
 target_compile_options(amlfc_fuzz_host PRIVATE -fsanitize=fuzzer-no-link ${AMLFC_FUZZ_SANITIZERS}

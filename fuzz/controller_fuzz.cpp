@@ -228,7 +228,7 @@ template <typename T> void fuzz_afsmc(FuzzedDataProvider& in) {
   auto p = core::default_afsmc_params<T>();
   if (in.ConsumeBool()) {
     auto q = p;
-    for (T* f : {&q.c1_per_s, &q.gamma_f, &q.gamma_g, &q.gamma_k, &q.k_afs, &q.k_max, &q.phi_radps, &q.g_min,
+    for (T* f : {&q.c1_per_s, &q.gamma_f, &q.gamma_g, &q.gamma_k, &q.k_afs, &q.k_max, &q.layer_rate_per_s, &q.g_min,
                  &q.g_max, &q.f_max, &q.u_max_v})
       maybe(in, *f);
     if (core::valid_params(q)) p = q;
