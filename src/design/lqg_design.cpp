@@ -56,22 +56,6 @@ int substeps(const LqgSetup& s) {
   return static_cast<int>(k);
 }
 
-nlohmann::json rows(const Eigen::MatrixXd& m) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(i, c));
-    j.push_back(row);
-  }
-  return j;
-}
-
-nlohmann::json vec(const Eigen::MatrixXd& m) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.size(); ++i) j.push_back(m.data()[i]);
-  return j;
-}
-
 nlohmann::json complex_list(const Eigen::VectorXcd& z) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& x : z) j.push_back({x.real(), x.imag()});

@@ -163,22 +163,6 @@ core::LqrParams<double> lqr_params(const LqrDesign& d, double duty_limit) {
 
 namespace {
 
-nlohmann::json rows(const Eigen::MatrixXd& m) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(i, c));
-    j.push_back(row);
-  }
-  return j;
-}
-
-nlohmann::json vec(const Eigen::MatrixXd& m) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.size(); ++i) j.push_back(m.data()[i]);
-  return j;
-}
-
 std::string fmt(const char* f, double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, x);
@@ -228,6 +212,22 @@ std::string lqr_design_text(const LqrDesign& d) {
     s += line;
   }
   return s;
+}
+
+nlohmann::json rows(const Eigen::MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(i, c));
+    j.push_back(row);
+  }
+  return j;
+}
+
+nlohmann::json vec(const Eigen::MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.size(); ++i) j.push_back(m.data()[i]);
+  return j;
 }
 
 } // namespace amlfc::design

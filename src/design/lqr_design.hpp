@@ -6,6 +6,7 @@
 #include <string>
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 
 #include "amlfc/core/lqr.hpp"
 #include "sim/plant.hpp"
@@ -73,5 +74,9 @@ core::LqrParams<double> lqr_params(const LqrDesign& d, double duty_limit = 1);
 std::string lqr_design_json(const LqrDesign& d);
 /// A readable table with units.
 std::string lqr_design_text(const LqrDesign& d);
+
+/// A matrix as JSON rows, and any matrix's entries as one flat array (column-major), for --json.
+nlohmann::json rows(const Eigen::MatrixXd& m);
+nlohmann::json vec(const Eigen::MatrixXd& m);
 
 } // namespace amlfc::design
