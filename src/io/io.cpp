@@ -9,9 +9,23 @@
 #include <iostream>
 #include <sstream>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace amlfc::io {
+namespace {
+/// The mode a new file gets from open(2): 0666 less the umask. mkstemp makes its file 0600, which
+/// suits a temporary but not a report someone else is meant to open. The umask is read once, at
+/// the first write (umask(2) can only be read by setting it, so not again while threads run).
+mode_t new_file_mode() {
+  static const mode_t mode = [] {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    return static_cast<mode_t>(0666 & ~mask);
+  }();
+  return mode;
+}
+} // namespace
 
 InputError::InputError(const std::string& file, int line, const std::string& message)
     : std::runtime_error(line > 0 ? file + ":" + std::to_string(line) + ": " + message
@@ -34,6 +48,12 @@ void write_atomic(const std::string& path, const std::string& text) {
   std::string tmp = path + ".tmp.XXXXXX";
   const int fd = mkstemp(tmp.data());
   if (fd < 0) throw InputError(path, 0, std::string("cannot write the file: ") + std::strerror(errno));
+  if (::fchmod(fd, new_file_mode()) != 0) {
+    const int err = errno;
+    ::close(fd);
+    std::remove(tmp.c_str());
+    throw InputError(path, 0, std::string("cannot write the file: ") + std::strerror(err));
+  }
   std::size_t done = 0;
   while (done < text.size()) {
     const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
