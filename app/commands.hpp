@@ -24,6 +24,9 @@ inline std::vector<std::string> split_list(const std::string& list) {
   return out;
 }
 
+/// The firmware image `amlfc pil` and `amlfc faults --pil` run: $AMLFC_FIRMWARE, else the build's.
+std::string default_firmware_image();
+
 void add_fis_commands(CLI::App& root);
 void add_demo_command(CLI::App& root);
 void add_run_command(CLI::App& root);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "pil/pil.hpp"
 #include "sim/faults.hpp"
 
 namespace amlfc::app {
@@ -14,7 +15,9 @@ void add_faults_command(CLI::App& root) {
   struct Opts {
     std::string controller = "amlfc";
     std::vector<std::string> files;
-    bool json = false;
+    bool json = false, pil = false;
+    std::string image = default_firmware_image(), qemu = "qemu-system-arm";
+    double timeout_s = 2;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand(
@@ -22,7 +25,8 @@ void add_faults_command(CLI::App& root) {
       "Run the fault-injection scenarios (scenarios/faults/, built in; or the files given) behind the\n"
       "safety supervisor and print one row per fault: detected (and the reason), time from the\n"
       "injection to the detection [ms], time until the motor was zeroed [ms], and the outcome\n"
-      "(recovered / safe_stop / fell) beside the one the file expects.\n"
+      "(recovered / safe_stop / fell) beside the one the file expects. With --pil the controller and\n"
+      "its supervisor run on the firmware in QEMU (as `amlfc pil`), and the host only plays the vehicle.\n"
       "Exit codes: 0 every outcome as expected, 1 some not, 2 bad input.");
   cmd->add_option("scenarios", o->files,
                   "Scenario files with an [expect] section (default: the built-in faults)")
@@ -31,11 +35,34 @@ void add_faults_command(CLI::App& root) {
       ->capture_default_str();
   cmd->add_flag("--json", o->json,
                 "Print {\"controller\": ..., \"faults\": [{...}, ...]} instead of the table");
+  cmd->add_flag("--pil", o->pil,
+                "Run the controller and the supervisor on the firmware in QEMU (processor-in-the-loop)");
+  cmd->add_option("--image", o->image,
+                  "With --pil: the firmware ELF (default: the build's, or $AMLFC_FIRMWARE)")
+      ->type_name("FILE")
+      ->capture_default_str();
+  cmd->add_option("--qemu", o->qemu, "With --pil: qemu-system-arm to run")
+      ->type_name("PROGRAM")
+      ->capture_default_str();
+  cmd->add_option("--timeout", o->timeout_s, "With --pil: seconds to wait for each answer of the target [s]")
+      ->check(CLI::Range(0.05, 60.0))
+      ->capture_default_str();
   cmd->callback([o] {
     const auto kind = sim::parse_controller(o->controller);
-    const auto rows = sim::run_faults(o->files.empty() ? sim::list_faults() : o->files, kind);
-    std::printf("%s", o->json ? (sim::faults_json(rows, kind) + "\n").c_str()
-                              : sim::faults_text(rows, kind).c_str());
+    sim::FaultRunner runner;
+    if (o->pil) {
+      pil::PilOptions opts;
+      opts.qemu.qemu = o->qemu;
+      opts.qemu.image = o->image;
+      opts.link.reply_timeout_s = o->timeout_s;
+      runner = [opts](const sim::Scenario& s, sim::ControllerKind k) {
+        return pil::run_on_target(s, k, opts, true);
+      };
+    }
+    const auto rows = sim::run_faults(o->files.empty() ? sim::list_faults() : o->files, kind, runner);
+    const std::string where = o->pil ? "target" : "host";
+    std::printf("%s", o->json ? (sim::faults_json(rows, kind, where) + "\n").c_str()
+                              : sim::faults_text(rows, kind, where).c_str());
     for (const auto& r : rows)
       if (!r.as_expected) {
         std::fflush(stdout);

@@ -19,14 +19,15 @@
 #endif
 
 namespace amlfc::app {
-namespace {
 
-constexpr double kTargetDeltaRmseDeg = 1e-3; // the bound on |RMSE PIL - RMSE host float|
-
-std::string default_image() {
+std::string default_firmware_image() {
   if (const char* env = std::getenv("AMLFC_FIRMWARE"); env && *env) return env;
   return AMLFC_FIRMWARE_IMAGE;
 }
+
+namespace {
+
+constexpr double kTargetDeltaRmseDeg = 1e-3; // the bound on |RMSE PIL - RMSE host float|
 
 nlohmann::json delta_json(const pil::RunDelta& d) {
   return {{"delta_rmse_deg", d.delta_rmse_deg},         {"max_delta_duty", d.max_delta_duty},
@@ -127,7 +128,7 @@ void print_report(const std::string& image, const sim::Scenario& scenario, const
 
 void add_pil_command(CLI::App& root) {
   struct Opts {
-    std::string scenario = "balance", controller = "amlfc", out, image = default_image(),
+    std::string scenario = "balance", controller = "amlfc", out, image = default_firmware_image(),
                 qemu = "qemu-system-arm";
     std::vector<std::string> sets;
     bool json = false, report = false;

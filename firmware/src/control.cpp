@@ -31,8 +31,8 @@ amlfc::link::AckResult control_configure(const amlfc::link::ConfigMsg& config) {
   return controller().configure(config);
 }
 bool control_configured() { return g_constructed && g_slot.controller.configured(); }
-void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out) {
-  controller().step(in, out);
+void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out, bool late) {
+  controller().step(in, out, late);
 }
 void control_parameter_fault() { controller().parameter_fault(); }
 

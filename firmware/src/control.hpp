@@ -8,15 +8,17 @@ namespace fw {
 
 amlfc::link::AckResult control_configure(const amlfc::link::ConfigMsg& config);
 bool control_configured();
-/// One control step (link::TargetController<float>::step).
-void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out);
+/// One control step (link::TargetController<float>::step); `late`: control instants were skipped.
+void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out, bool late);
 void control_parameter_fault();
 
 /// What link::Station calls: the functions above.
 struct Control {
   amlfc::link::AckResult configure(const amlfc::link::ConfigMsg& c) { return control_configure(c); }
   bool configured() const { return control_configured(); }
-  void step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out) { control_step(in, out); }
+  void step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out, bool late) {
+    control_step(in, out, late);
+  }
   void parameter_fault() { control_parameter_fault(); }
 };
 

@@ -331,6 +331,7 @@ sim::RemoteOutput LinkClient::step(const sim::RemoteInput& in, sim::Sample& row)
     m.flags |= link::kGyroInvalid;
   else if (in.reading.rate_dps != core::to_units(gyro, m.gyro_counts))
     m.gyro_counts = core::quantise(gyro, in.reading.rate_dps).counts;
+  if (in.rider_present) m.flags |= link::kRiderPresent;
   m.ref_deg = static_cast<float>(in.ref_deg);
   m.ref_rate_dps = static_cast<float>(in.ref_rate_dps);
   m.ref_accel_dps2 = static_cast<float>(in.ref_accel_dps2);
@@ -371,6 +372,10 @@ sim::RemoteOutput LinkClient::step(const sim::RemoteInput& in, sim::Sample& row)
   out.valid = tel.status == static_cast<std::uint8_t>(core::Status::ok);
   out.u = tel.u;
   out.duty_cmd = tel.duty_cmd;
+  out.safety = static_cast<core::SafetyState>(tel.safety);
+  out.fault = static_cast<core::Fault>(tel.fault);
+  out.blocked = static_cast<core::Fault>(tel.blocked);
+  out.ref_offset_deg = tel.ref_offset_deg;
   return out;
 }
 

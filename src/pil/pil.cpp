@@ -85,7 +85,8 @@ link::ConfigMsg make_config(const sim::Scenario& s, sim::ControllerKind kind) {
   link::ConfigMsg c{};
   c.controller = static_cast<std::uint8_t>(controller_id(kind));
   c.flags = static_cast<std::uint8_t>((s.amlfc.paper_literal ? link::kPaperLiteral : 0) |
-                                      (s.amlfc.path == core::Path::active_cell ? link::kActiveCell : 0));
+                                      (s.amlfc.path == core::Path::active_cell ? link::kActiveCell : 0) |
+                                      (s.initial.engaged ? link::kEngaged : 0));
   c.link_timeout_ms = 100; // 20 control periods without a sample: motor off
   c.control_period_s = f(s.run.control_period_s);
   c.tilt_lo_deg = f(-s.sensors.inclinometer_range_deg);
@@ -113,6 +114,7 @@ link::ConfigMsg make_config(const sim::Scenario& s, sim::ControllerKind kind) {
     for (std::size_t i = 0; i < 4; ++i) c.lqr_k[i] = f(lqr.k[i]);
     c.lqr_duty_limit = f(lqr.duty_limit);
   }
+  c.supervisor = core::convert_params<float>(s.supervisor);
   return c;
 }
 
@@ -149,6 +151,32 @@ StepCost step_cost(const std::vector<std::uint32_t>& cycles, const link::HelloMs
   return c;
 }
 
+namespace {
+/// Hello, then the configuration: what every run over the link starts with.
+void connect(LinkClient& client, const link::ConfigMsg& config) {
+  client.wait_hello();
+  client.configure(config);
+}
+} // namespace
+
+sim::RunResult run_on_target(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o, bool qemu,
+                             bool record_samples) {
+  const link::ConfigMsg config = make_config(s, kind);
+  if (!qemu) {
+    LocalTarget local;
+    LinkClient client(local, o.link);
+    connect(client, config);
+    return sim::run(s, kind, record_samples, &client);
+  }
+  QemuTarget target(o.qemu);
+  LinkClient client(target, o.link);
+  connect(client, config);
+  sim::RunResult r = sim::run(s, kind, record_samples, &client);
+  client.stop();
+  target.finish(5.0);
+  return r;
+}
+
 PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o) {
   PilResult r;
   const link::ConfigMsg config = make_config(s, kind);
@@ -161,14 +189,13 @@ PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOpt
   {
     LocalTarget local;
     LinkClient client(local, o.link);
-    client.wait_hello();
-    client.configure(config);
+    connect(client, config);
     r.host_float = sim::run(s, kind, true, &client);
   }
   const auto h1 = std::chrono::steady_clock::now();
   LinkClient client(qemu, o.link);
+  connect(client, config);
   r.hello = client.wait_hello();
-  client.configure(config);
   r.pil = sim::run(s, kind, true, &client);
   r.target_stats = client.query_stats();
   r.host_counters = client.counters();

@@ -56,6 +56,12 @@ struct PilResult {
 /// The three runs of a scenario and their comparison. Throws LinkError.
 PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o);
 
+/// One run of the scenario with the controller and its supervisor on a target: the firmware in
+/// QEMU (`qemu` true), or the same target code on the host in float (LocalTarget). What
+/// `amlfc faults --pil` runs. Throws LinkError.
+sim::RunResult run_on_target(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o, bool qemu,
+                             bool record_samples = false);
+
 /// Instructions per step from counter ticks: with -icount shift=N one instruction takes 2^N ns
 /// of virtual time, the counter ticks at hello.cycle_hz; the empty measured region is subtracted.
 StepCost step_cost(const std::vector<std::uint32_t>& cycles, const link::HelloMsg& hello, int icount_shift);

@@ -22,7 +22,8 @@ std::vector<std::string> list_faults() {
   return names;
 }
 
-std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios, ControllerKind controller) {
+std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios, ControllerKind controller,
+                                 const FaultRunner& runner) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<FaultRow> rows;
   for (const auto& name : scenarios) {
@@ -30,7 +31,7 @@ std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios, Cont
     FaultRow r;
     r.name = s.name;
     r.expect = s.expect;
-    r.metrics = run(s, controller, false).metrics;
+    r.metrics = runner ? runner(s, controller).metrics : run(s, controller, false).metrics;
     for (const auto& e : s.events)
       r.injected_t_s = &e == &s.events.front() ? e.t_s : std::min(r.injected_t_s, e.t_s);
     const auto& m = r.metrics;
@@ -62,9 +63,11 @@ std::string ms(double v) {
 }
 } // namespace
 
-std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind controller) {
+std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind controller,
+                        const std::string& where) {
   std::string out = std::string("Fault injection behind the safety supervisor, controller ") +
-                    to_string(controller) + "; times from the injection\n\n";
+                    to_string(controller) + (where == "target" ? " on the target (firmware in QEMU)" : "") +
+                    "; times from the injection\n\n";
   char buf[512];
   std::snprintf(buf, sizeof buf, "%-24s %-32s %-13s %-13s %-11s %-10s %s\n", "fault", "detected",
                 "detection [ms]", "motor 0 [ms]", "outcome", "expected", "");
@@ -88,7 +91,8 @@ std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind contro
   return out;
 }
 
-std::string faults_json(const std::vector<FaultRow>& rows, ControllerKind controller) {
+std::string faults_json(const std::vector<FaultRow>& rows, ControllerKind controller,
+                        const std::string& where) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& r : rows)
@@ -105,7 +109,7 @@ std::string faults_json(const std::vector<FaultRow>& rows, ControllerKind contro
          {"as_expected", r.as_expected},
          {"fell", r.metrics.fell},
          {"final_state", core::to_string(r.metrics.final_state)}});
-  return nlohmann::json{{"controller", to_string(controller)}, {"faults", arr}}.dump();
+  return nlohmann::json{{"controller", to_string(controller)}, {"where", where}, {"faults", arr}}.dump();
 }
 
 } // namespace amlfc::sim

@@ -3,6 +3,7 @@
 /// section) run behind the safety supervisor, one row each: what was injected, whether and how
 /// fast the supervisor detected it, how fast the motor was zeroed, and how the ride ended.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,10 +30,19 @@ Outcome outcome_of(const Metrics& m);
 
 /// The built-in fault scenarios (scenarios/faults/), by name.
 std::vector<std::string> list_faults();
-/// Runs each scenario (built-in fault names or files) with the controller.
-std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios, ControllerKind controller);
+/// Runs one scenario with the controller; run_faults' default is sim::run, the host's own
+/// controller and supervisor. `amlfc faults --pil` passes the target's.
+using FaultRunner = std::function<RunResult(const Scenario&, ControllerKind)>;
 
-std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind controller);
-std::string faults_json(const std::vector<FaultRow>& rows, ControllerKind controller);
+/// Runs each scenario (built-in fault names or files) with the controller.
+std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios, ControllerKind controller,
+                                 const FaultRunner& runner = {});
+
+/// `where` names where the controller and supervisor ran: "host" (the simulator's own, double)
+/// or "target" (the firmware, float).
+std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind controller,
+                        const std::string& where = "host");
+std::string faults_json(const std::vector<FaultRow>& rows, ControllerKind controller,
+                        const std::string& where = "host");
 
 } // namespace amlfc::sim

@@ -265,13 +265,17 @@ RunResult run(const Scenario& s, ControllerKind kind, bool record_samples, Remot
       core::ControlOutput<double> out;
       core::SupervisorOutput<double> so{};
       if (remote) { // the controller is elsewhere: it gets the counts and sends back the PWM register
-        // The supervisor belongs to the target there (docs/FIRMWARE.md); the host only closes the loop.
-        const RemoteOutput r =
-            remote->step({t, raw, reading, ref, ref_rate, ref_accel, x.y_m - y_target, x.v_mps}, row);
+        // The supervisor runs there too, behind the controller (docs/FIRMWARE.md); the host closes
+        // the loop with what it answers, the pushback offset included.
+        const RemoteOutput r = remote->step(
+            {t, raw, reading, ref, ref_rate, ref_accel, x.y_m - y_target, x.v_mps, rider_present}, row);
         out = {r.u, r.valid ? core::Status::ok : core::Status::non_finite_output};
         duty_cmd = r.duty_cmd;
         in.duty = core::duty_from_pwm<double>(r.pwm);
-        so.state = core::SafetyState::running;
+        so.state = r.safety;
+        so.fault = r.fault;
+        so.blocked = r.blocked;
+        pushback_deg = r.ref_offset_deg;
       } else {
         out = controller.step(
             {e, de, reading.theta_deg, reading.rate_dps, ref_accel, x.y_m - y_target, x.v_mps}, row);

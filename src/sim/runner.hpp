@@ -64,6 +64,7 @@ struct RemoteInput {
   Reading reading; // the host's own conversion after every sensor fault (NaN, stuck, offset)
   double ref_deg, ref_rate_dps, ref_accel_dps2; // theta_ref and its first two derivatives
   double y_err_m, v_mps;                        // y - y_target and y' (wheel encoder)
+  bool rider_present;                           // the footpad switch
 };
 
 /// What it answers: the H-bridge command, and the values the CSV records.
@@ -71,7 +72,12 @@ struct RemoteOutput {
   core::PwmCommand pwm; // Algorithm 2's register and direction, applied as they are
   bool valid = false;   // the controller's output was valid (else pwm is 0)
   double u = 0;         // the controller's output
-  double duty_cmd = 0;  // the duty before Algorithm 2
+  double duty_cmd = 0;  // the duty before Algorithm 2, after the supervisor
+  // The safety supervisor, which runs where the controller runs (SPEC section 8)
+  core::SafetyState safety = core::SafetyState::disabled;
+  core::Fault fault = core::Fault::none;   // why it is in FAULT
+  core::Fault blocked = core::Fault::none; // in READY: what withheld the engage
+  double ref_offset_deg = 0;               // pushback, added to theta_ref from the next step on
 };
 
 /// A controller behind an interface, for run() below. step() fills the sample's controller

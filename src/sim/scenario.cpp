@@ -353,7 +353,7 @@ void read_document(const Reader& r, Scenario& s, const toml::table& doc) {
                                             "vehicle",    "drive",   "rider",      "sensors",
                                             "controller", "pid",     "supervisor", "expect"};
     if (std::find_if(std::begin(kSections), std::end(kSections),
-                     [&](const char* k) { return section == k; }) == std::end(kSections))
+                     [&](const char* known) { return section == known; }) == std::end(kSections))
       r.fail_at(static_cast<int>(k.source().begin.line), section, kUnknownSection);
     const auto* table = n.as_table();
     if (!table) r.fail(n, section, "expected a table ([" + section + "])");

@@ -153,6 +153,37 @@ TEST(Supervisor, DefaultParametersAreValidAndEveryFieldOutsideItsRangeIsNot) {
   }
 }
 
+TEST(Supervisor, ConvertParamsCopiesEveryFieldToTheOtherPrecision) {
+  // The fields listed here independently of for_each_param: one it forgot keeps its default.
+  using P = SupervisorParams<double>;
+  const std::vector<double P::*> fields = {
+      &P::engage_pitch_deg,    &P::soft_start_s,     &P::max_duty,     &P::pitch_limit_deg,
+      &P::pitch_hold_s,        &P::rider_off_hold_s, &P::max_dt_s,     &P::rate_range_dps,
+      &P::range_hold_s,        &P::stuck_s,          &P::comp_tau_s,   &P::disagree_deg,
+      &P::disagree_hold_s,     &P::pushback_duty,    &P::pushback_deg, &P::pushback_rate_dps,
+      &P::pushback_release_dps};
+  P p;
+  double v = 0.375;
+  for (const auto f : fields) p.*f = (v += 1.5);
+  p.adc_max_code = 1023;
+  const SupervisorParams<float> q = convert_params<float>(p);
+  const SupervisorParams<float> defaults{};
+  using Q = SupervisorParams<float>;
+  const std::vector<float Q::*> float_fields = {
+      &Q::engage_pitch_deg,    &Q::soft_start_s,     &Q::max_duty,     &Q::pitch_limit_deg,
+      &Q::pitch_hold_s,        &Q::rider_off_hold_s, &Q::max_dt_s,     &Q::rate_range_dps,
+      &Q::range_hold_s,        &Q::stuck_s,          &Q::comp_tau_s,   &Q::disagree_deg,
+      &Q::disagree_hold_s,     &Q::pushback_duty,    &Q::pushback_deg, &Q::pushback_rate_dps,
+      &Q::pushback_release_dps};
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    EXPECT_EQ(q.*float_fields[i], static_cast<float>(p.*fields[i])) << i;
+    EXPECT_NE(q.*float_fields[i], defaults.*float_fields[i]) << i;
+  }
+  EXPECT_EQ(q.adc_max_code, 1023);
+  const P back = convert_params<double>(q);
+  for (const auto f : fields) EXPECT_EQ(back.*f, p.*f); // these values are exact in float
+}
+
 // --- DISABLED and READY -------------------------------------------------------------------
 
 TEST(Supervisor, ADefaultInputKeepsItDisabledWithTheMotorOff) {

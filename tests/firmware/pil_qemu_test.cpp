@@ -7,6 +7,7 @@
 
 #include "pil/link_client.hpp"
 #include "pil/pil.hpp"
+#include "sim/faults.hpp"
 #include "sim/scenario.hpp"
 
 #ifndef AMLFC_FIRMWARE_IMAGE
@@ -105,6 +106,28 @@ TEST(Pil, BalanceForTwentySecondsMatchesTheHostFloatRun) {
               wall);
 }
 
+TEST(Pil, TheSupervisorOnTheTargetLatchesANanBurstAndStopsTheMotor) {
+  REQUIRE_TARGET();
+  auto s = sim::load_scenario("faults/inclinometer_nan_burst"); // NaN for 50 ms at 5 s
+  s.run.duration_s = 6;
+  PilOptions o;
+  o.qemu = options();
+  const sim::RunResult r = run_on_target(s, sim::ControllerKind::amlfc, o, true, true);
+  EXPECT_EQ(r.metrics.fault, core::Fault::sensor_non_finite);
+  EXPECT_NEAR(r.metrics.fault_t_s, 5, 1e-9);
+  EXPECT_EQ(r.metrics.final_state, core::SafetyState::fault);
+  EXPECT_EQ(sim::outcome_of(r.metrics), sim::Outcome::safe_stop);
+  EXPECT_NEAR(r.metrics.motor_off_t_s, 5, 1e-9);
+  long driven = 0;
+  for (const auto& row : r.samples) {
+    if (row.t_s < 5) driven += row.duty != 0.0; // balancing until then
+    if (row.t_s >= 5) {
+      ASSERT_EQ(row.duty, 0.0) << row.t_s;
+    }
+  }
+  EXPECT_GT(driven, 100);
+}
+
 TEST(Firmware, CountsDamagedLostReplayedAndStaleFramesAndStopsTheMotorWhenSamplesStop) {
   REQUIRE_TARGET();
   Raw r;
@@ -139,9 +162,12 @@ TEST(Firmware, CountsDamagedLostReplayedAndStaleFramesAndStopsTheMotorWhenSample
   r.put(r.frame(s, 1)); // replay: the same answer, no step
   ASSERT_TRUE(r.wait(link::FrameType::telemetry, 2));
   EXPECT_EQ(r.take<link::TelemetryMsg>(link::FrameType::telemetry).sample_seq, 1);
-  r.put(r.frame(s, 5)); // 2..4 lost
+  r.put(r.frame(s, 5)); // 2..4 lost: the supervisor on the target takes it as a missed deadline
   ASSERT_TRUE(r.wait(link::FrameType::telemetry, 2));
-  r.take<link::TelemetryMsg>(link::FrameType::telemetry);
+  const auto t5 = r.take<link::TelemetryMsg>(link::FrameType::telemetry);
+  EXPECT_EQ(t5.safety, static_cast<std::uint8_t>(core::SafetyState::fault));
+  EXPECT_EQ(t5.fault, static_cast<std::uint8_t>(core::Fault::deadline_missed));
+  EXPECT_EQ(t5.pwm_reg, 0);
   r.put(r.frame(s, 4)); // late: dropped without an answer
   r.put(r.frame(link::QueryMsg{}, 6));
   ASSERT_TRUE(r.wait(link::FrameType::stats, 2));

@@ -6,8 +6,10 @@
 #include <cstring>
 #include <random>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
+using namespace amlfc;
 using namespace amlfc::link;
 
 namespace {
@@ -123,6 +125,43 @@ TEST(Frame, EveryMessageRoundTripsBitExactly) {
   EXPECT_EQ(t2.u, t.u);
   EXPECT_EQ(t2.e_width[4], 1e-30f);
   EXPECT_EQ(t2.step_cycles, 0xDEADBEEFu);
+}
+
+TEST(Frame, TheConfigurationCarriesEverySupervisorThresholdAndTheTelemetryItsState) {
+  ConfigMsg c{};
+  // Every threshold a distinct value, none the default: a field the link forgot stays default.
+  float v = 0.5f;
+  core::for_each_param(c.supervisor, c.supervisor, [&v](auto& x, auto&) {
+    using X = std::remove_cvref_t<decltype(x)>;
+    x = static_cast<X>(v);
+    v += 1.25f;
+  });
+  Collected k;
+  k.feed(frame(c, 3));
+  ASSERT_EQ(k.payloads.size(), 1u);
+  ConfigMsg back{};
+  ASSERT_TRUE(decode(std::span<const std::uint8_t>(k.payloads[0]), back));
+  int fields = 0;
+  core::for_each_param(back.supervisor, c.supervisor, [&fields](const auto& got, const auto& sent) {
+    EXPECT_EQ(got, sent) << "field " << fields;
+    ++fields;
+  });
+  EXPECT_EQ(fields, 18);
+  EXPECT_EQ(back.flags, c.flags);
+
+  TelemetryMsg t{};
+  t.safety = static_cast<std::uint8_t>(core::SafetyState::fault);
+  t.fault = static_cast<std::uint8_t>(core::Fault::sensor_stuck);
+  t.blocked = static_cast<std::uint8_t>(core::Fault::not_level);
+  t.ref_offset_deg = -2.75f;
+  Collected k2;
+  k2.feed(frame(t, 4));
+  TelemetryMsg t2{};
+  ASSERT_TRUE(decode(std::span<const std::uint8_t>(k2.payloads.at(0)), t2));
+  EXPECT_EQ(t2.safety, t.safety);
+  EXPECT_EQ(t2.fault, t.fault);
+  EXPECT_EQ(t2.blocked, t.blocked);
+  EXPECT_EQ(t2.ref_offset_deg, t.ref_offset_deg);
 }
 
 TEST(Frame, EncodeRefusesABufferTooSmall) {

@@ -58,6 +58,7 @@ struct Rig {
     SampleMsg s{};
     s.tilt_counts = static_cast<std::uint16_t>(2048 + tilt_offset_counts);
     s.gyro_counts = 2048;
+    s.flags = kRiderPresent;
     s.ref_deg = ref_deg;
     return s;
   }
@@ -72,25 +73,43 @@ ConfigMsg config(ControllerId id) {
 } // namespace
 
 TEST(TargetController, AmlfcStepMatchesTheCoreHeadersDirectly) {
-  // The firmware's step is counts -> units -> e, de -> core::step -> -k_out U -> Algorithm 2:
-  // nothing else. Recompute it here from the core headers alone.
+  // The firmware's step is counts -> units -> e, de -> core::step -> -k_out U -> the supervisor
+  // -> Algorithm 2: nothing else. Recompute it here from the core headers alone. The readings
+  // vary, so that the supervisor's stuck check stays quiet, and the rider is on.
   TargetController<float> t;
   ASSERT_EQ(t.configure(config(ControllerId::amlfc)), AckResult::ok);
   auto p = core::default_amlfc_params<float>();
   auto st = core::initial_state(p);
+  const core::SupervisorParams<float> sp{};
+  auto ss = core::running_state(sp); // ConfigMsg's default flags: engaged
   const core::AdcRange<float> tilt{-45.f, 45.f, 12}, gyro{-300.f, 300.f, 12};
-  for (int k = 0; k < 200; ++k) {
+  for (int k = 0; k < 400; ++k) {
     SampleMsg s{};
     s.tilt_counts = static_cast<std::uint16_t>(2048 + (k % 37) - 18);
     s.gyro_counts = static_cast<std::uint16_t>(2048 + (k % 11) - 5);
+    s.flags = kRiderPresent;
     s.ref_deg = 0.01f * static_cast<float>(k % 7);
     TelemetryMsg out{};
     t.step(s, out);
-    const float e = s.ref_deg - core::to_units(tilt, s.tilt_counts);
-    const float de = s.ref_rate_dps - core::to_units(gyro, s.gyro_counts);
-    const auto u = core::step(p, st, e, de);
+    const float theta = core::to_units(tilt, s.tilt_counts), rate = core::to_units(gyro, s.gyro_counts);
+    const auto u = core::step(p, st, s.ref_deg - theta, s.ref_rate_dps - rate);
     ASSERT_EQ(out.u, u.u) << k;
-    const auto pwm = core::pwm_command(-u.u);
+    core::SupervisorInput<float> si;
+    si.enable = true;
+    si.dt_s = 0.005f;
+    si.theta_deg = theta;
+    si.rate_dps = rate;
+    si.tilt_counts = s.tilt_counts;
+    si.gyro_counts = s.gyro_counts;
+    si.rider_present = true;
+    si.duty = -u.u;
+    si.duty_valid = u.valid();
+    const auto so = core::step(sp, ss, si);
+    ASSERT_EQ(so.state, core::SafetyState::running) << k;
+    ASSERT_EQ(out.safety, static_cast<std::uint8_t>(so.state));
+    ASSERT_EQ(out.duty_cmd, so.duty);
+    ASSERT_EQ(out.ref_offset_deg, so.theta_ref_offset_deg);
+    const auto pwm = core::pwm_command(so.duty);
     ASSERT_EQ(out.pwm_reg, pwm.reg);
     ASSERT_EQ(out.forward != 0, pwm.forward);
     ASSERT_EQ(out.e_mean[1], st.sys.e.mean[1]);
@@ -152,6 +171,90 @@ TEST(TargetController, EveryControllerPushesBackAgainstALean) {
     EXPECT_EQ(out.forward, 1) << static_cast<int>(id);
     EXPECT_GT(out.pwm_reg, 0) << static_cast<int>(id);
   }
+}
+
+namespace {
+TelemetryMsg step_once(TargetController<float>& t, const SampleMsg& s) {
+  TelemetryMsg out{};
+  t.step(s, out);
+  return out;
+}
+SampleMsg level_sample(int k, bool rider) {
+  SampleMsg s{};
+  s.tilt_counts = static_cast<std::uint16_t>(2048 + 2 * (k % 5) - 4); // within 0.1 deg, never stuck
+  s.gyro_counts = static_cast<std::uint16_t>(2048 + (k % 3) - 1);
+  s.flags = rider ? kRiderPresent : 0;
+  return s;
+}
+} // namespace
+
+TEST(TargetController, TheSupervisorCutsTheMotorWhenTheRiderStepsOff) {
+  for (const auto id : {ControllerId::amlfc, ControllerId::fuzzy, ControllerId::pid, ControllerId::afsmc,
+                        ControllerId::lqr}) {
+    TargetController<float> t;
+    ASSERT_EQ(t.configure(config(id)), AckResult::ok);
+    for (int k = 0; k < 100; ++k)
+      ASSERT_EQ(step_once(t, level_sample(k, true)).safety,
+                static_cast<std::uint8_t>(core::SafetyState::running));
+    // The hold is 0.25 s: the 50th step without a rider trips it (the runner's test counts the same).
+    int k = 0;
+    TelemetryMsg out{};
+    for (; k < 100; ++k) {
+      out = step_once(t, level_sample(100 + k, false));
+      if (out.safety != static_cast<std::uint8_t>(core::SafetyState::running)) break;
+    }
+    EXPECT_EQ(k, 49) << static_cast<int>(id);
+    EXPECT_EQ(out.safety, static_cast<std::uint8_t>(core::SafetyState::fault));
+    EXPECT_EQ(out.fault, static_cast<std::uint8_t>(core::Fault::rider_absent));
+    EXPECT_EQ(out.pwm_reg, 0);
+    EXPECT_EQ(out.duty_cmd, 0.f);
+  }
+}
+
+TEST(TargetController, NotEngagedItWaitsForTheRiderAndALevelVehicleThenRampsTheDuty) {
+  TargetController<float> t;
+  ConfigMsg c = config(ControllerId::pid);
+  c.flags = 0; // not engaged: DISABLED, then READY
+  ASSERT_EQ(t.configure(c), AckResult::ok);
+  SampleMsg tilted = level_sample(0, true);
+  tilted.tilt_counts = 2048 + 273; // +6 deg: past the 4 deg engage gate
+  EXPECT_EQ(step_once(t, tilted).safety, static_cast<std::uint8_t>(core::SafetyState::ready));
+  TelemetryMsg out = step_once(t, tilted);
+  EXPECT_EQ(out.safety, static_cast<std::uint8_t>(core::SafetyState::ready));
+  EXPECT_EQ(out.blocked, static_cast<std::uint8_t>(core::Fault::not_level));
+  EXPECT_EQ(out.pwm_reg, 0);
+  out = step_once(t, level_sample(1, false));
+  EXPECT_EQ(out.blocked, static_cast<std::uint8_t>(core::Fault::rider_absent));
+  EXPECT_EQ(out.pwm_reg, 0);
+  // Level, rider on: it engages with duty 0, then the soft start ramps the limit by dt / 0.1 s a
+  // step. Leaning +2 deg, PID asks for about 0.4: the ramp binds for the first 8 steps.
+  SampleMsg lean = level_sample(2, true);
+  lean.tilt_counts = 2048 + 91;
+  out = step_once(t, lean);
+  EXPECT_EQ(out.safety, static_cast<std::uint8_t>(core::SafetyState::running));
+  EXPECT_EQ(out.duty_cmd, 0.f);
+  for (int k = 1; k <= 20; ++k) {
+    lean.gyro_counts = static_cast<std::uint16_t>(2048 + (k % 2)); // not stuck
+    out = step_once(t, lean);
+    const float limit = 0.05f * static_cast<float>(k);
+    if (k <= 8) {
+      EXPECT_NEAR(out.duty_cmd, limit, 1e-5f) << k;
+    } else {
+      EXPECT_LT(out.duty_cmd, std::min(limit, 1.f)) << k;
+      EXPECT_GT(out.duty_cmd, 0.3f) << k;
+    }
+  }
+}
+
+TEST(TargetController, RefusesSupervisorThresholdsOutsideTheirRange) {
+  TargetController<float> t;
+  ConfigMsg c = config(ControllerId::amlfc);
+  c.supervisor.max_duty = 1.5f; // (0, 1]
+  EXPECT_EQ(t.configure(c), AckResult::bad_config);
+  c = config(ControllerId::amlfc);
+  c.supervisor.pitch_limit_deg = NAN;
+  EXPECT_EQ(t.configure(c), AckResult::bad_config);
+  EXPECT_FALSE(t.configured());
 }
 
 TEST(TargetController, ParameterFaultIsRepairedByAmlfc) {
@@ -264,11 +367,48 @@ TEST(Station, WatchdogTurnsTheMotorOffWhenSamplesStop) {
   r.station.poll(5000); // reported once, not again
   EXPECT_EQ(r.board.sent.size(), 3u);
   EXPECT_EQ(r.station.stats().timeouts, 1u);
-  // The next sample resumes control.
+  // The next sample is answered, but the control instants in between did not happen: the
+  // supervisor takes it as a missed deadline and keeps the motor off until a re-arm.
   r.now = 5000;
   r.send(r.sample(91), 2);
   EXPECT_EQ(r.station.state(), TargetState::running);
+  const TelemetryMsg late = r.reply<TelemetryMsg>(3);
+  EXPECT_EQ(late.safety, static_cast<std::uint8_t>(core::SafetyState::fault));
+  EXPECT_EQ(late.fault, static_cast<std::uint8_t>(core::Fault::deadline_missed));
+  EXPECT_EQ(r.board.motor.reg, 0);
+  r.send(r.sample(91), 3);
+  EXPECT_EQ(r.board.motor.reg, 0); // latched
+  // A new configuration re-arms it.
+  r.send(c, 4);
+  r.send(r.sample(91), 5);
   EXPECT_GT(r.board.motor.reg, 0);
+}
+
+TEST(Station, LostSamplesAreAMissedDeadlineButOtherRequestsBetweenSamplesAreNot) {
+  Rig r;
+  r.send(config(ControllerId::pid), 0);
+  r.send(r.sample(91), 1);
+  r.send(QueryMsg{}, 2); // numbered with the samples: not a lost one
+  r.send(FaultMsg{}, 3);
+  r.send(r.sample(91), 4);
+  EXPECT_GT(r.board.motor.reg, 0);
+  EXPECT_EQ(r.station.stats().lost, 0u);
+  r.send(r.sample(91), 6); // 5 lost
+  EXPECT_EQ(r.board.motor.reg, 0);
+  const TelemetryMsg t = r.reply<TelemetryMsg>(r.board.sent.size() - 1);
+  EXPECT_EQ(t.fault, static_cast<std::uint8_t>(core::Fault::deadline_missed));
+  EXPECT_EQ(r.station.stats().lost, 1u);
+}
+
+TEST(Station, AGapBeforeAnotherRequestStillCountsAtTheNextSample) {
+  Rig r;
+  r.send(config(ControllerId::pid), 0);
+  r.send(r.sample(91), 1);
+  r.send(QueryMsg{}, 3); // 2 lost
+  r.send(r.sample(91), 4);
+  EXPECT_EQ(r.board.motor.reg, 0);
+  EXPECT_EQ(r.reply<TelemetryMsg>(r.board.sent.size() - 1).fault,
+            static_cast<std::uint8_t>(core::Fault::deadline_missed));
 }
 
 TEST(Station, StopAcknowledgesAndTurnsTheMotorOff) {

@@ -27,6 +27,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 namespace amlfc::core {
 
@@ -142,6 +143,39 @@ template <typename T> inline bool valid_params(const SupervisorParams<T>& p) {
          in(p.disagree_hold_s, T(0), T(5)) && in_open_low(p.pushback_duty, T(0), T(1)) &&
          in(p.pushback_deg, T(0), T(15)) && in_open_low(p.pushback_rate_dps, T(0), T(100)) &&
          in_open_low(p.pushback_release_dps, T(0), T(100));
+}
+
+/// Every field of two parameter sets side by side, in one order: f(a.x, b.x) for each. The one
+/// list of SupervisorParams' fields, for copying between precisions and for the serial link,
+/// which carries them to the target (link::ConfigMsg).
+template <typename A, typename B, typename F> constexpr void for_each_param(A& a, B& b, F&& f) {
+  f(a.engage_pitch_deg, b.engage_pitch_deg);
+  f(a.soft_start_s, b.soft_start_s);
+  f(a.max_duty, b.max_duty);
+  f(a.pitch_limit_deg, b.pitch_limit_deg);
+  f(a.pitch_hold_s, b.pitch_hold_s);
+  f(a.rider_off_hold_s, b.rider_off_hold_s);
+  f(a.max_dt_s, b.max_dt_s);
+  f(a.adc_max_code, b.adc_max_code);
+  f(a.rate_range_dps, b.rate_range_dps);
+  f(a.range_hold_s, b.range_hold_s);
+  f(a.stuck_s, b.stuck_s);
+  f(a.comp_tau_s, b.comp_tau_s);
+  f(a.disagree_deg, b.disagree_deg);
+  f(a.disagree_hold_s, b.disagree_hold_s);
+  f(a.pushback_duty, b.pushback_duty);
+  f(a.pushback_deg, b.pushback_deg);
+  f(a.pushback_rate_dps, b.pushback_rate_dps);
+  f(a.pushback_release_dps, b.pushback_release_dps);
+}
+
+/// The same thresholds in another precision (the host's double scenario to the target's float).
+template <typename To, typename From>
+constexpr SupervisorParams<To> convert_params(const SupervisorParams<From>& from) {
+  SupervisorParams<To> to{};
+  for_each_param(to, from,
+                 [](auto& t, const auto& f) { t = static_cast<std::remove_cvref_t<decltype(t)>>(f); });
+  return to;
 }
 
 /// One control instant. The defaults are the safe values: a default input never engages.

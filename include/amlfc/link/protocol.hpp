@@ -27,11 +27,15 @@
 #include <cstdint>
 #include <span>
 
+#include "amlfc/core/supervisor.hpp"
+
 namespace amlfc::link {
 
 inline constexpr std::uint8_t kSync0 = 0xA5;
 inline constexpr std::uint8_t kSync1 = 0x5A;
-inline constexpr std::uint8_t kVersion = 1;
+/// 2: the safety supervisor runs on the target (its thresholds in ConfigMsg, the footpad in
+/// SampleMsg, its state, fault and pushback offset in TelemetryMsg).
+inline constexpr std::uint8_t kVersion = 2;
 inline constexpr std::size_t kHeaderBytes = 7; // sync0 sync1 version type length seq(2)
 inline constexpr std::size_t kCrcBytes = 2;
 
@@ -90,6 +94,9 @@ struct Writer {
   template <typename T, std::size_t N> constexpr void operator()(const std::array<T, N>& a) {
     for (const T& v : a) (*this)(v);
   }
+  constexpr void operator()(const core::SupervisorParams<float>& params) {
+    core::for_each_param(params, params, [this](const auto& x, const auto&) { (*this)(x); });
+  }
 };
 
 /// Reads fields little-endian; `ok` turns false when the bytes run out.
@@ -120,6 +127,9 @@ struct Reader {
   template <typename T, std::size_t N> constexpr void operator()(std::array<T, N>& a) {
     for (T& v : a) (*this)(v);
   }
+  constexpr void operator()(core::SupervisorParams<float>& params) {
+    core::for_each_param(params, params, [this](auto& x, auto&) { (*this)(x); });
+  }
 };
 
 /// Counts the bytes a message takes.
@@ -131,6 +141,9 @@ struct Sizer {
   constexpr void operator()(const float&) { n += 4; }
   template <typename T, std::size_t N> constexpr void operator()(const std::array<T, N>& a) {
     for (const T& v : a) (*this)(v);
+  }
+  constexpr void operator()(const core::SupervisorParams<float>& params) {
+    core::for_each_param(params, params, [this](const auto& x, const auto&) { (*this)(x); });
   }
 };
 
@@ -154,7 +167,8 @@ enum class FrameType : std::uint8_t {
 /// Which controller runs on the target (pid-tuned is pid with other gains).
 enum class ControllerId : std::uint8_t { amlfc = 1, fuzzy = 2, pid = 3, afsmc = 4, lqr = 5 };
 
-/// The state the target reports. The safety supervisor (SPEC section 8) will refine `running`.
+/// The state of the link the target reports; the safety supervisor's own state (SPEC section 8)
+/// is TelemetryMsg::safety.
 enum class TargetState : std::uint8_t {
   unconfigured = 0, // no valid config yet: samples are answered with the motor off
   running = 1,      // configured, samples arriving
@@ -164,12 +178,16 @@ enum class TargetState : std::uint8_t {
 enum class AckResult : std::uint8_t { ok = 0, bad_config = 1, unknown_controller = 2, not_configured = 3 };
 
 /// Sample flag bits: the sensor's status line says the reading is not valid (the simulator's NaN
-/// fault); the target then treats the reading as non-finite.
+/// fault); the target then treats the reading as non-finite. kRiderPresent is the footpad switch.
 inline constexpr std::uint8_t kTiltInvalid = 0x01;
 inline constexpr std::uint8_t kGyroInvalid = 0x02;
-/// Config flag bits.
+inline constexpr std::uint8_t kRiderPresent = 0x04;
+/// Config flag bits. kEngaged starts the supervisor in RUNNING with its soft start done (a
+/// scenario that begins mid-ride); without it the supervisor starts DISABLED and the rider must
+/// engage it (READY, then the engage gate).
 inline constexpr std::uint8_t kPaperLiteral = 0x01;
 inline constexpr std::uint8_t kActiveCell = 0x02;
+inline constexpr std::uint8_t kEngaged = 0x04;
 
 struct HelloMsg {
   static constexpr FrameType type = FrameType::hello;
@@ -188,7 +206,7 @@ struct HelloMsg {
 struct ConfigMsg {
   static constexpr FrameType type = FrameType::config;
   std::uint8_t controller = static_cast<std::uint8_t>(ControllerId::amlfc);
-  std::uint8_t flags = 0;                    // kPaperLiteral, kActiveCell
+  std::uint8_t flags = kEngaged;             // kPaperLiteral, kActiveCell, kEngaged
   std::uint16_t link_timeout_ms = 100;       // no valid sample for this long: motor off
   float control_period_s = 0.005f;           // Ts: the PID's integral, AFSMC's adaptation
   float tilt_lo_deg = -45, tilt_hi_deg = 45; // inclinometer ADC range [lo, hi)
@@ -203,6 +221,8 @@ struct ConfigMsg {
   // LQR (designed on the host; units of core::LqrParams)
   std::array<float, 4> lqr_k{};
   float lqr_duty_limit = 1;
+  // The safety supervisor's thresholds (the scenario's [supervisor] keys)
+  core::SupervisorParams<float> supervisor{};
   template <typename S, typename V> static constexpr void visit(S& s, V& v) {
     v(s.controller);
     v(s.flags);
@@ -229,6 +249,7 @@ struct ConfigMsg {
     v(s.i_limit);
     v(s.lqr_k);
     v(s.lqr_duty_limit);
+    v(s.supervisor);
   }
 };
 
@@ -238,8 +259,8 @@ struct SampleMsg {
   static constexpr FrameType type = FrameType::sample;
   std::uint16_t tilt_counts = 0;
   std::uint16_t gyro_counts = 0;
-  std::uint8_t flags = 0;   // kTiltInvalid, kGyroInvalid
-  float ref_deg = 0;        // theta_ref
+  std::uint8_t flags = 0;   // kTiltInvalid, kGyroInvalid, kRiderPresent
+  float ref_deg = 0;        // theta_ref, with the supervisor's pushback offset already added
   float ref_rate_dps = 0;   // theta'_ref
   float ref_accel_dps2 = 0; // theta''_ref
   float y_err_m = 0;        // y - y_target
@@ -264,6 +285,10 @@ struct TelemetryMsg {
   std::uint8_t forward = 1;              // direction line: 1 drives the wheel forward
   std::uint8_t status = 0;               // core::Status of the controller's output (0: ok)
   std::uint8_t state = 0;                // TargetState
+  std::uint8_t safety = 0;               // core::SafetyState of the supervisor after this step
+  std::uint8_t fault = 0;                // core::Fault: why it is in FAULT (none otherwise)
+  std::uint8_t blocked = 0;              // core::Fault: in READY, what withheld the engage
+  float ref_offset_deg = 0;              // the supervisor's pushback: the host adds it to theta_ref
   float u = 0;                           // the controller's output (U, volts for AFSMC, duty for LQR)
   float duty_cmd = 0;                    // the duty before Algorithm 2
   float p_e = 0, beta_m = 0, beta_v = 0; // AMLFC's propagation error (deg) and rates
@@ -275,6 +300,10 @@ struct TelemetryMsg {
     v(s.forward);
     v(s.status);
     v(s.state);
+    v(s.safety);
+    v(s.fault);
+    v(s.blocked);
+    v(s.ref_offset_deg);
     v(s.u);
     v(s.duty_cmd);
     v(s.p_e);

@@ -5,8 +5,8 @@
 /// I/O, no virtual dispatch; the board is a template parameter.
 ///
 ///   TargetController<T>  the controllers of core/ behind one configure / step / fault interface:
-///                        ADC counts to units, e and de, the step, the output-to-duty mapping
-///                        and Algorithm 2's PWM register.
+///                        ADC counts to units, e and de, the step, the output-to-duty mapping,
+///                        the safety supervisor (SPEC section 8) and Algorithm 2's PWM register.
 ///   Station<C, B>        the frame handler: decoding, sequence checks, replies, the link
 ///                        watchdog that turns the motor off when samples stop arriving.
 
@@ -21,6 +21,7 @@
 #include "amlfc/core/lqr.hpp"
 #include "amlfc/core/pid.hpp"
 #include "amlfc/core/pwm.hpp"
+#include "amlfc/core/supervisor.hpp"
 #include "amlfc/link/protocol.hpp"
 
 namespace amlfc::link {
@@ -56,10 +57,11 @@ public:
       lqr_ok = lqr_ok && std::isfinite(c.lqr_k[i]);
     }
     lqr.duty_limit = T(c.lqr_duty_limit);
+    const auto sup = core::convert_params<T>(c.supervisor);
     const bool ok = core::valid(tilt) && core::valid(gyro) && std::isfinite(c.control_period_s) &&
                     c.control_period_s > 0.0f && std::isfinite(c.k_out) && std::isfinite(c.supply_v) &&
                     c.supply_v > 0.0f && core::valid_params(amlfc) && core::valid_params(pid) &&
-                    core::valid_params(afsmc) && lqr_ok && c.link_timeout_ms > 0;
+                    core::valid_params(afsmc) && core::valid_params(sup) && lqr_ok && c.link_timeout_ms > 0;
     if (!ok) return AckResult::bad_config;
     id_ = static_cast<ControllerId>(c.controller);
     ts_s_ = T(c.control_period_s);
@@ -75,6 +77,8 @@ public:
     afsmc_p_ = afsmc;
     afsmc_s_ = core::initial_state(afsmc_p_);
     lqr_p_ = lqr;
+    sup_p_ = sup;
+    sup_s_ = (c.flags & kEngaged) ? core::running_state(sup_p_) : core::SupervisorState<T>{};
     configured_ = true;
     return AckResult::ok;
   }
@@ -82,9 +86,11 @@ public:
   bool configured() const { return configured_; }
 
   /// One control step: counts to deg and deg/s (the board's ADC ranges), e = theta_ref - theta and
-  /// de = theta'_ref - theta' (SPEC section 2), the controller, duty and PWM. Fills every field of
-  /// `out` but the sequence numbers, the state and the cycle count.
-  void step(const SampleMsg& in, TelemetryMsg& out) {
+  /// de = theta'_ref - theta' (SPEC section 2), the controller, its duty, the safety supervisor and
+  /// the PWM. Fills every field of `out` but the sequence numbers, the link state and the cycle
+  /// count. `late`: the step comes after control instants that did not happen (the link was lost
+  /// or samples are missing), which the supervisor takes as a missed deadline.
+  void step(const SampleMsg& in, TelemetryMsg& out, bool late = false) {
     if (!configured_) { // motor off; Station never asks, but a step must not run on zeros
       out.status = static_cast<std::uint8_t>(core::Status::bad_parameters);
       out.pwm_reg = 0;
@@ -132,19 +138,28 @@ public:
       else
         duty = -k_out_ * u.u;
     }
-    // TODO(supervisor): include/amlfc/core/supervisor.hpp (SPEC section 8) is written in parallel
-    // and merged later. It goes here, in a few lines, with sup_p_ (SupervisorParams<T>, set in
-    // configure(); its keys become ConfigMsg fields, protocol version 2) and sup_s_ members:
-    //   core::SupervisorInput<T> si;
-    //   si.enable = true; si.dt_s = ts_s_; si.theta_deg = theta_deg; si.rate_dps = rate_dps;
-    //   si.tilt_counts = in.tilt_counts; si.gyro_counts = in.gyro_counts;
-    //   si.rider_present = (in.flags & kRiderPresent) != 0; // a new SampleMsg flag: the footpad
-    //   si.duty = duty; si.duty_valid = u.valid();
-    //   const auto so = core::step(sup_p_, sup_s_, si);
-    //   duty = so.duty;                                  // 0 in every state but RUNNING
-    //   out.state = static_cast<std::uint8_t>(so.state); // TargetState then carries its states
-    //   out.ref_offset_deg = so.theta_ref_offset_deg;    // pushback, for the host's outer loop
-    // The link watchdog (Station::poll) stays: it is what stops the motor when the link is gone.
+    // Every controller runs behind the supervisor, as in the simulator (src/sim/runner.cpp). The
+    // period is the configured one: the step runs once per control instant (in a
+    // processor-in-the-loop run the host's plant is the clock), and an instant that did not
+    // happen arrives as `late`. The link watchdog (Station::poll) stays: it is what stops the
+    // motor while no sample arrives at all.
+    core::SupervisorInput<T> si;
+    si.enable = true;
+    si.dt_s = ts_s_;
+    si.deadline_missed = late;
+    si.theta_deg = theta_deg;
+    si.rate_dps = rate_dps;
+    si.tilt_counts = in.tilt_counts;
+    si.gyro_counts = in.gyro_counts;
+    si.rider_present = (in.flags & kRiderPresent) != 0;
+    si.duty = duty;
+    si.duty_valid = u.valid();
+    const core::SupervisorOutput<T> so = core::step(sup_p_, sup_s_, si);
+    duty = so.duty; // 0 in every state but RUNNING, and finite
+    out.safety = static_cast<std::uint8_t>(so.state);
+    out.fault = static_cast<std::uint8_t>(so.fault);
+    out.blocked = static_cast<std::uint8_t>(so.blocked);
+    out.ref_offset_deg = float(so.theta_ref_offset_deg);
     const core::PwmCommand pwm = core::pwm_command(duty);
     out.pwm_reg = pwm.reg;
     out.forward = pwm.forward ? 1 : 0;
@@ -187,6 +202,8 @@ private:
   core::AfsmcState<T> afsmc_s_{};
   core::LqrParams<T> lqr_p_{};
   core::LqrState lqr_s_{};
+  core::SupervisorParams<T> sup_p_{};
+  core::SupervisorState<T> sup_s_{};
 };
 
 /// The frame handler. `Control` has configure / step / parameter_fault / configured as
@@ -218,7 +235,7 @@ public:
     board_.drive(motor_);
     ++stats_.timeouts;
     TelemetryMsg t{};
-    t.sample_seq = rx_seq_.last();
+    t.sample_seq = last_sample_seq_;
     t.state = static_cast<std::uint8_t>(state_);
     send(t, FrameType::safe);
   }
@@ -244,7 +261,9 @@ private:
   Control& control_;
   Board& board_;
   Decoder decoder_;
-  SequenceTracker rx_seq_; // the host's samples
+  SequenceTracker rx_seq_; // the host's requests after the configuration: samples, faults, queries
+  bool skipped_ = false;   // a gap showed on a request that was not a sample
+  std::uint16_t last_sample_seq_ = 0; // the last sample stepped, for the safe report
   std::uint16_t tx_seq_ = 0;
   TargetState state_ = TargetState::unconfigured;
   std::uint32_t last_sample_ms_ = 0;
@@ -274,7 +293,8 @@ private:
       const AckResult r = control_.configure(c);
       if (r == AckResult::ok) {
         timeout_ms_ = c.link_timeout_ms;
-        rx_seq_.reset(); // a new run numbers its samples afresh
+        rx_seq_.reset(); // a new run numbers its requests afresh
+        skipped_ = false;
         last_len_ = 0;
         state_ = TargetState::running;
         last_sample_ms_ = now_ms;
@@ -285,10 +305,14 @@ private:
     }
     case FrameType::sample: on_sample(f, now_ms); return;
     case FrameType::fault:
+      note_seq(f.seq);
       control_.parameter_fault();
       ack(f, control_.configured() ? AckResult::ok : AckResult::not_configured);
       return;
-    case FrameType::query: send(stats()); return;
+    case FrameType::query:
+      note_seq(f.seq);
+      send(stats());
+      return;
     case FrameType::stop:
       motor_ = {};
       board_.drive(motor_);
@@ -297,6 +321,12 @@ private:
       return;
     default: return; // a frame only the target sends: ignore it
     }
+  }
+
+  /// One numbering covers all of the host's requests, so a request between two samples is not a
+  /// lost sample; a gap before it still is.
+  void note_seq(std::uint16_t seq) {
+    if (control_.configured() && rx_seq_.check(seq) == SeqVerdict::gap) skipped_ = true;
   }
 
   void on_sample(const Frame& f, std::uint32_t now_ms) {
@@ -310,18 +340,25 @@ private:
       send(t);
       return;
     }
-    switch (rx_seq_.check(f.seq)) {
+    const SeqVerdict verdict = rx_seq_.check(f.seq);
+    switch (verdict) {
     case SeqVerdict::replay: // the host did not get our answer: the same answer again, no new step
       if (last_len_ > 0) board_.send(std::span<const std::uint8_t>(last_.data(), last_len_));
       return;
     case SeqVerdict::stale: return; // older than what was already acted on
     default: break;                 // first, next, or a gap (counted): act on the newest
     }
+    // Control instants were skipped: samples lost in a gap, or none for link_timeout_ms. The
+    // supervisor takes it as a missed deadline and latches its fault: the loop lost its inputs,
+    // and only a re-arm (a new configuration) restarts the motor.
+    const bool late = verdict == SeqVerdict::gap || skipped_ || state_ == TargetState::link_lost;
+    skipped_ = false;
     last_sample_ms_ = now_ms;
+    last_sample_seq_ = f.seq;
     state_ = TargetState::running;
     TelemetryMsg t{};
     t.sample_seq = f.seq;
-    t.step_cycles = board_.measure([&] { control_.step(in, t); });
+    t.step_cycles = board_.measure([&] { control_.step(in, t, late); });
     t.state = static_cast<std::uint8_t>(state_);
     motor_ = {t.pwm_reg, t.forward != 0};
     board_.drive(motor_);

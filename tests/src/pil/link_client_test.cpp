@@ -7,6 +7,7 @@
 #include <random>
 
 #include "pil/pil.hpp"
+#include "sim/faults.hpp"
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
 
@@ -82,6 +83,29 @@ TEST(LinkClient, FloatTwinOfEveryControllerStaysCloseToTheHostDoubleRun) {
     const RunDelta delta = compare_runs(f, d);
     EXPECT_LT(delta.delta_rmse_deg, 0.02 * d.metrics.rmse_deg + 1e-3) << name;
     EXPECT_LT(delta.max_delta_theta_deg, 0.05) << name;
+  }
+}
+
+TEST(LinkClient, EveryFaultScenarioEndsAsExpectedWithTheSupervisorOnTheTarget) {
+  // The target's code in float, its supervisor included, against the host's own double run of
+  // the same nine faults: the same outcome and reason, detected within a control period or two.
+  PilOptions o;
+  o.link.reply_timeout_s = 0.001;
+  const auto target = sim::run_faults(
+      sim::list_faults(), sim::ControllerKind::amlfc,
+      [&](const sim::Scenario& s, sim::ControllerKind k) { return run_on_target(s, k, o, false); });
+  const auto host = sim::run_faults(sim::list_faults(), sim::ControllerKind::amlfc);
+  ASSERT_EQ(target.size(), 9u);
+  ASSERT_EQ(host.size(), target.size());
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    const auto& t = target[i];
+    EXPECT_TRUE(t.as_expected) << t.name << ": " << core::to_string(t.metrics.fault) << ", "
+                               << sim::to_string(t.outcome);
+    EXPECT_EQ(t.metrics.fault, host[i].metrics.fault) << t.name;
+    EXPECT_EQ(t.outcome, host[i].outcome) << t.name;
+    if (t.detected) {
+      EXPECT_NEAR(t.detect_ms, host[i].detect_ms, 10.0) << t.name;
+    }
   }
 }
 

@@ -244,8 +244,11 @@ TEST(RunnerSupervisor, RiderSteppingOffZeroesTheMotorAfterTheHoldTime) {
   // The hold is 0.25 s: 50 control steps at 5 ms, counted from the first step without a rider.
   EXPECT_NEAR(r.metrics.fault_t_s, 5 + s.supervisor.rider_off_hold_s - s.run.control_period_s, 1e-9);
   EXPECT_EQ(r.metrics.motor_off_t_s, r.metrics.fault_t_s);
-  for (const auto& row : r.samples)
-    if (row.t_s >= r.metrics.fault_t_s) ASSERT_EQ(row.duty, 0.0) << row.t_s;
+  for (const auto& row : r.samples) {
+    if (row.t_s >= r.metrics.fault_t_s) {
+      ASSERT_EQ(row.duty, 0.0) << row.t_s;
+    }
+  }
 }
 
 TEST(RunnerSupervisor, NanReadingIsAFaultAtOnceAndTheMotorStaysOff) {
@@ -255,8 +258,11 @@ TEST(RunnerSupervisor, NanReadingIsAFaultAtOnceAndTheMotorStaysOff) {
   EXPECT_EQ(r.metrics.fault, core::Fault::sensor_non_finite);
   EXPECT_NEAR(r.metrics.fault_t_s, 2, 1e-9);
   EXPECT_EQ(r.metrics.final_state, core::SafetyState::fault); // latched after the burst ends
-  for (const auto& row : r.samples)
-    if (row.t_s >= 2) ASSERT_EQ(row.duty, 0.0) << row.t_s;
+  for (const auto& row : r.samples) {
+    if (row.t_s >= 2) {
+      ASSERT_EQ(row.duty, 0.0) << row.t_s;
+    }
+  }
 }
 
 TEST(RunnerSupervisor, NotEngagedAtThirtyDegreesTheMotorNeverRuns) {
