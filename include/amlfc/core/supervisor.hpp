@@ -131,9 +131,11 @@ template <typename T> struct SupervisorParams {
   T pushback_release_dps = T(1); // [deg/s] rate back toward 0; (0, 100]. VESC tiltback_return_speed 1
 };
 
+/// Checked at every step, so it is kept cheap: with finite bounds the comparisons alone refuse a
+/// NaN (every comparison with it is false) and an infinity, and need no isfinite of their own.
 template <typename T> inline bool valid_params(const SupervisorParams<T>& p) {
-  auto in = [](T x, T lo, T hi) { return std::isfinite(x) && x >= lo && x <= hi; };
-  auto in_open_low = [](T x, T lo, T hi) { return std::isfinite(x) && x > lo && x <= hi; };
+  auto in = [](T x, T lo, T hi) { return x >= lo && x <= hi; };
+  auto in_open_low = [](T x, T lo, T hi) { return x > lo && x <= hi; };
   return in_open_low(p.engage_pitch_deg, T(0), T(30)) && in(p.soft_start_s, T(0), T(10)) &&
          in_open_low(p.max_duty, T(0), T(1)) && in_open_low(p.pitch_limit_deg, p.engage_pitch_deg, T(90)) &&
          in(p.pitch_hold_s, T(0), T(5)) && in(p.rider_off_hold_s, T(0), T(5)) &&
