@@ -121,55 +121,57 @@ inline ControlOutput<T> step(const LqgParams<T>& p, LqgState<T>& s, const LqgInp
   const std::array<T, m> y{in.theta_rad, in.omega_rad_s, in.v_mps};
   bool finite = std::isfinite(in.theta_ref_rad) && std::isfinite(in.y_err_m);
   for (const T yi : y) finite = finite && std::isfinite(yi);
-  const auto predict = [&](const std::array<T, n>& x, T u) {
-    for (std::size_t i = 0; i < n; ++i) {
-      T acc = p.b[i] * u;
-      for (std::size_t j = 0; j < n; ++j) acc += p.a[i][j] * x[j];
-      s.x_hat[i] = acc;
+  std::array<T, n> x = s.x_hat; // the estimate of this sample's state, after its reading
+  T u = T(0);
+  Status status = Status::non_finite_input;
+  if (finite) {
+    if (!s.started) {
+      for (std::size_t i = 0; i < n; ++i) {
+        T acc = T(0);
+        for (std::size_t j = 0; j < m; ++j) acc += p.initial[i][j] * y[j];
+        x[i] = s.x_hat[i] = acc;
+      }
+      s.started = true;
     }
-  };
-  if (!finite) {
-    if (s.started) predict(std::array<T, n>(s.x_hat), T(0));
+    std::array<T, m> innovation{};
+    for (std::size_t i = 0; i < m; ++i) {
+      T acc = y[i];
+      for (std::size_t j = 0; j < n; ++j) acc -= p.c[i][j] * s.x_hat[j];
+      innovation[i] = acc;
+    }
+    u = -p.k_ref * in.theta_ref_rad - p.k_y_err * in.y_err_m - p.k_int * s.integral_rad_s;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < m; ++j) x[i] += p.l[i][j] * innovation[j];
+      u -= p.k[i] * x[i];
+    }
+    if (!std::isfinite(u)) {
+      s.started = false;
+      s.integral_rad_s = T(0);
+      return {T(0), Status::non_finite_output};
+    }
+    // Integral of the reading, not of the estimate: the tilt reading is right at DC whatever the
+    // model gets wrong. Conditional integration (as the PID): not while it would push a saturated
+    // duty further.
+    const T dz = p.ts_s * (in.theta_rad - in.theta_ref_rad);
+    const T du = -p.k_int * dz;
+    const bool saturated = u > p.duty_limit || u < -p.duty_limit;
+    if (!saturated || (u > T(0)) != (du > T(0))) s.integral_rad_s += dz;
+    if (u > p.duty_limit) u = p.duty_limit;
+    if (u < -p.duty_limit) u = -p.duty_limit;
+    status = Status::ok;
+  } else if (!s.started) {
     return {T(0), Status::non_finite_input};
   }
-  if (!s.started) {
-    for (std::size_t i = 0; i < n; ++i) {
-      T acc = T(0);
-      for (std::size_t j = 0; j < m; ++j) acc += p.initial[i][j] * y[j];
-      s.x_hat[i] = acc;
-    }
-    s.started = true;
-  }
-  std::array<T, m> innovation{};
-  for (std::size_t i = 0; i < m; ++i) {
-    T acc = y[i];
-    for (std::size_t j = 0; j < n; ++j) acc -= p.c[i][j] * s.x_hat[j];
-    innovation[i] = acc;
-  }
-  std::array<T, n> x = s.x_hat; // the estimate of this sample's state, after its reading
-  T u = -p.k_ref * in.theta_ref_rad - p.k_y_err * in.y_err_m - p.k_int * s.integral_rad_s;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < m; ++j) x[i] += p.l[i][j] * innovation[j];
-    u -= p.k[i] * x[i];
-  }
-  if (!std::isfinite(u)) {
-    s.started = false;
-    s.integral_rad_s = T(0);
-    return {T(0), Status::non_finite_output};
-  }
-  // Integral of the reading, not of the estimate: the tilt reading is right at DC whatever the
-  // model gets wrong. Conditional integration (as the PID): not while it would push a saturated
-  // duty further.
-  const T dz = p.ts_s * (in.theta_rad - in.theta_ref_rad);
-  const T du = -p.k_int * dz;
-  const bool saturated = u > p.duty_limit || u < -p.duty_limit;
-  if (!saturated || (u > T(0)) != (du > T(0))) s.integral_rad_s += dz;
-  if (u > p.duty_limit) u = p.duty_limit;
-  if (u < -p.duty_limit) u = -p.duty_limit;
+  // Predict the next sample's state (one copy of the loop for both cases, for the target's flash).
   // The model is told the clamped duty, the one the drive is sent: under saturation the estimate
-  // follows what happens rather than the gain's wish.
-  predict(x, u);
-  return {u, Status::ok};
+  // follows what happens rather than the gain's wish; after a non-finite reading it runs on the
+  // model alone with the duty 0 the drive gets, and z holds.
+  for (std::size_t i = 0; i < n; ++i) {
+    T acc = p.b[i] * u;
+    for (std::size_t j = 0; j < n; ++j) acc += p.a[i][j] * x[j];
+    s.x_hat[i] = acc;
+  }
+  return {u, status};
 }
 
 } // namespace amlfc::core
