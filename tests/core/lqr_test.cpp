@@ -272,6 +272,46 @@ TEST(Lqg, BadParametersAndNonFiniteMatricesAreRefused) {
   EXPECT_FALSE(s.started); // restarts from the next reading
 }
 
+TEST(Lqg, ValueOrderIsTheDocumentedOneAndReachesEveryMemberOnce) {
+  // The link sends the parameters in this order (link/lqg_blocks.hpp): a row by row, b, c, l,
+  // initial, k, then the five scalars. Number every value by its place and read the members.
+  LqgParams<double> p;
+  for (std::size_t i = 0; i < kLqgValues; ++i) lqg_value(p, i) = static_cast<double>(i);
+  EXPECT_EQ(kLqgValues, 317u);
+  EXPECT_EQ(sizeof(LqgParams<double>), kLqgValues * sizeof(double)); // nothing left out
+  EXPECT_EQ(p.a[0][1], 1);
+  EXPECT_EQ(p.a[12][12], 168);
+  EXPECT_EQ(p.b[0], 169);
+  EXPECT_EQ(p.c[0][0], 182);
+  EXPECT_EQ(p.c[2][12], 220);
+  EXPECT_EQ(p.l[0][1], 222);
+  EXPECT_EQ(p.initial[0][0], 260);
+  EXPECT_EQ(p.k[0], 299);
+  EXPECT_EQ(p.k_y_err, 312);
+  EXPECT_EQ(p.k_ref, 313);
+  EXPECT_EQ(p.k_int, 314);
+  EXPECT_EQ(p.ts_s, 315);
+  EXPECT_EQ(p.duty_limit, 316);
+}
+
+TEST(Lqg, ValidParamsNeedsFiniteValuesAPositivePeriodAndALimitInZeroToOne) {
+  EXPECT_TRUE(valid_params(toy_lqg()));
+  LqgParams<double> p = toy_lqg();
+  p.l[7][2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(valid_params(p));
+  p = toy_lqg();
+  p.a[3][3] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(valid_params(p));
+  p = toy_lqg();
+  p.ts_s = 0;
+  EXPECT_FALSE(valid_params(p));
+  p = toy_lqg();
+  p.duty_limit = 1.5;
+  EXPECT_FALSE(valid_params(p));
+  p.duty_limit = 1;
+  EXPECT_TRUE(valid_params(p));
+}
+
 /// The simulator's chain without its runner: nonlinear plant (RK4 at 1 ms), rider sway, the sensors
 /// with their noise, bias, filters and 12-bit ADC, the outer loop of SPEC section 2, and the
 /// designed LQG in precision T. One seed for every T, so only the controller's precision differs.

@@ -90,6 +90,64 @@ template <typename T> struct LqgParams {
   T duty_limit = T(1);           // (0, 1]
 };
 
+/// How many values LqgParams holds: a (13 x 13), b (13), c (3 x 13), l and initial (13 x 3 each),
+/// k (13), and five scalars.
+inline constexpr std::size_t kLqgValues =
+    kLqgStates * kLqgStates + kLqgStates + 3 * kLqgMeasurements * kLqgStates + kLqgStates + 5;
+
+/// Value i (0 .. kLqgValues - 1) of the parameters in one fixed order: a row by row, b, c, l and
+/// initial row by row, k, then k_y_err, k_ref, k_int, ts_s, duty_limit. `P` is LqgParams<T> or
+/// const LqgParams<T>. The serial link sends the parameters in this order (link/lqg_blocks.hpp),
+/// so that its sender and its receiver cannot keep two lists.
+template <typename P> constexpr auto& lqg_value(P& p, std::size_t i) {
+  constexpr std::size_t n = kLqgStates, m = kLqgMeasurements;
+  if (i < n * n) return p.a[i / n][i % n];
+  i -= n * n;
+  if (i < n) return p.b[i];
+  i -= n;
+  if (i < m * n) return p.c[i / n][i % n];
+  i -= m * n;
+  if (i < n * m) return p.l[i / m][i % m];
+  i -= n * m;
+  if (i < n * m) return p.initial[i / m][i % m];
+  i -= n * m;
+  if (i < n) return p.k[i];
+  switch (i - n) {
+  case 0: return p.k_y_err;
+  case 1: return p.k_ref;
+  case 2: return p.k_int;
+  case 3: return p.ts_s;
+  default: return p.duty_limit;
+  }
+}
+
+namespace detail {
+/// The order reaches every value once: no two indices share a value (each reads back its own
+/// number), and the struct holds no more values than indices.
+constexpr bool lqg_order_is_one_to_one() {
+  LqgParams<double> p{};
+  for (std::size_t i = 0; i < kLqgValues; ++i) lqg_value(p, i) = static_cast<double>(i);
+  for (std::size_t i = 0; i < kLqgValues; ++i)
+    if (lqg_value(p, i) != static_cast<double>(i)) return false;
+  return sizeof(LqgParams<double>) == kLqgValues * sizeof(double);
+}
+static_assert(lqg_order_is_one_to_one(), "lqg_value must reach each member of LqgParams exactly once");
+} // namespace detail
+
+/// The limits alone: ts_s > 0 and duty_limit in (0, 1] (false for NaN). For values already known
+/// finite, as the target's are once every block of them has been checked.
+template <typename T> inline bool valid_limits(const LqgParams<T>& p) {
+  return p.ts_s > T(0) && p.duty_limit > T(0) && p.duty_limit <= T(1);
+}
+
+/// Checks the parameters once: every value finite and valid_limits. step() checks the limits
+/// again, but not the matrices.
+template <typename T> inline bool valid_params(const LqgParams<T>& p) {
+  for (std::size_t i = 0; i < kLqgValues; ++i)
+    if (!std::isfinite(lqg_value(p, i))) return false;
+  return valid_limits(p);
+}
+
 /// x_hat is the estimate predicted for the coming sample; before the first step there is none.
 template <typename T> struct LqgState {
   std::array<T, kLqgStates> x_hat{};
