@@ -290,5 +290,6 @@ TEST(Protocol, EveryTypeHasOneLengthThatFitsTheLengthByte) {
     EXPECT_LE(n, static_cast<int>(kMaxPayload)) << type;
   }
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::sample)), 25);
+  EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::lqg_block)), 109);
   EXPECT_EQ(payload_length(0x7F), -1);
 }

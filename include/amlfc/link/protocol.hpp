@@ -143,6 +143,7 @@ enum class FrameType : std::uint8_t {
   fault = 0x03,  // inject the parameter fault of the parameter-uncertainty scenario; answered by ack
   query = 0x04,  // ask for the counters; answered by stats
   stop = 0x05,   // end the run: the target answers ack, then exits (semihosting) with code 0
+  lqg_block = 0x06, // part of the LQG's parameters, sent before the config of an lqr run; answered by ack
   // target -> host
   hello = 0x80,     // sent once at boot
   ack = 0x81,       // config, fault or stop done (or refused)
@@ -161,7 +162,14 @@ enum class TargetState : std::uint8_t {
   link_lost = 2,    // no valid sample for link_timeout_ms: motor off until the next sample
 };
 
-enum class AckResult : std::uint8_t { ok = 0, bad_config = 1, unknown_controller = 2, not_configured = 3 };
+enum class AckResult : std::uint8_t {
+  ok = 0,
+  bad_config = 1,
+  unknown_controller = 2,
+  not_configured = 3,
+  incomplete_lqg = 4, // an lqr config before every lqg_block of one load arrived
+  bad_lqg_block = 5,  // a block that is not one of the layout's (total, offset, count) or not finite
+};
 
 /// Sample flag bits: the sensor's status line says the reading is not valid (the simulator's NaN
 /// fault); the target then treats the reading as non-finite.
@@ -331,6 +339,26 @@ struct StatsMsg {
   }
 };
 
+/// Values of one lqg_block frame: 26 floats keep its payload (109 bytes) within the longest frame's.
+inline constexpr std::size_t kLqgBlockValues = 26;
+
+/// One block of the LQG's parameters: values [offset, offset + count) of the one order of
+/// core::lqg_value (link/lqg_blocks.hpp builds and stores them). Blocks start at
+/// multiples of kLqgBlockValues and are full but for the last; values past count are 0.
+struct LqgBlockMsg {
+  static constexpr FrameType type = FrameType::lqg_block;
+  std::uint16_t total = 0;  // values of the whole layout as the sender knows it (core::kLqgValues)
+  std::uint16_t offset = 0; // index of values[0]
+  std::uint8_t count = 0;   // values used, 1..kLqgBlockValues
+  std::array<float, kLqgBlockValues> values{};
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    v(s.total);
+    v(s.offset);
+    v(s.count);
+    v(s.values);
+  }
+};
+
 /// Requests without a payload.
 template <FrameType Type> struct EmptyMsg {
   static constexpr FrameType type = Type;
@@ -353,6 +381,7 @@ constexpr int payload_length(std::uint8_t type) {
   switch (static_cast<FrameType>(type)) {
   case FrameType::config: return static_cast<int>(payload_size<ConfigMsg>());
   case FrameType::sample: return static_cast<int>(payload_size<SampleMsg>());
+  case FrameType::lqg_block: return static_cast<int>(payload_size<LqgBlockMsg>());
   case FrameType::fault:
   case FrameType::query:
   case FrameType::stop: return 0;
@@ -370,6 +399,7 @@ inline constexpr std::size_t kMaxPayload = payload_size<TelemetryMsg>() > payloa
                                                : payload_size<ConfigMsg>();
 static_assert(kMaxPayload <= 255, "the length field is one byte");
 static_assert(payload_size<StatsMsg>() <= kMaxPayload && payload_size<SampleMsg>() <= kMaxPayload);
+static_assert(payload_size<LqgBlockMsg>() <= kMaxPayload, "an LQG block is no longer than the longest frame");
 inline constexpr std::size_t kMaxFrame = kHeaderBytes + kMaxPayload + kCrcBytes;
 
 // --- frames ----------------------------------------------------------------------------------------
