@@ -40,7 +40,7 @@ public:
         amlfc_s_(core::initial_state(s.amlfc)), fuzzy_p_{s.amlfc.initial, s.amlfc.path},
         pid_p_(kind == ControllerKind::pid_tuned ? tuned_pid_params() : s.pid), afsmc_p_(afsmc_params(s)),
         afsmc_s_(core::initial_state(afsmc_p_)),
-        lqr_p_(kind == ControllerKind::lqr ? lqr_params(s) : core::LqgParams<double>{}) {}
+        lqr_p_(kind == ControllerKind::lqr ? lqg_params(s) : core::LqgParams<double>{}) {}
 
   core::ControlOutput<double> step(const ControlInputs& in, Sample& row) {
     const core::FuzzySystem<double, 5, 5>* sys = &fuzzy_p_.sys;
@@ -118,22 +118,8 @@ private:
   core::PidState<double> pid_s_;
   core::AfsmcParams<double> afsmc_p_;
   core::AfsmcState<double> afsmc_s_;
-  core::LqgParams<double> lqr_p_;
+  core::LqgParams<double> lqr_p_; // LQR on a Kalman estimate through the sensor path
   core::LqgState<double> lqr_s_;
-
-  /// LQR on a Kalman estimate through the sensor path (design::design_lqg). Vehicle and rider sway
-  /// are the nominal ones (100 kg rider) whatever the scenario's; what the board knows of itself
-  /// comes from the scenario: its sensors and filter, the outer loop it runs, its timing.
-  static core::LqgParams<double> lqr_params(const Scenario& s) {
-    design::LqgSetup setup;
-    setup.sensors = s.sensors;
-    setup.k_y_deg_per_m = s.outer.k_y_deg_per_m;
-    setup.k_v_deg_per_mps = s.outer.k_v_deg_per_mps;
-    setup.ref_filter_s = s.outer.ref_filter_s;
-    setup.ts_s = s.run.control_period_s;
-    setup.plant_dt_s = s.run.plant_dt_s;
-    return design::lqg_params(design::design_lqg(setup));
-  }
 
   static core::AfsmcParams<double> afsmc_params(const Scenario& s) {
     auto p = core::default_afsmc_params<double>();
@@ -170,6 +156,20 @@ void apply_sensor_faults(const std::vector<Event>& events, double t, RawReading&
 }
 
 } // namespace
+
+core::LqgParams<double> lqg_params(const Scenario& s) {
+  // Vehicle and rider sway are the nominal ones (100 kg rider) whatever the scenario's; what the
+  // board knows of itself comes from the scenario: its sensors and filter, the outer loop it runs,
+  // its timing.
+  design::LqgSetup setup;
+  setup.sensors = s.sensors;
+  setup.k_y_deg_per_m = s.outer.k_y_deg_per_m;
+  setup.k_v_deg_per_mps = s.outer.k_v_deg_per_mps;
+  setup.ref_filter_s = s.outer.ref_filter_s;
+  setup.ts_s = s.run.control_period_s;
+  setup.plant_dt_s = s.run.plant_dt_s;
+  return design::lqg_params(design::design_lqg(setup));
+}
 
 ControllerKind parse_controller(const std::string& name) {
   if (name == "amlfc") return ControllerKind::amlfc;

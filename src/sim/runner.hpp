@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "amlfc/core/lqr.hpp"
 #include "amlfc/core/pwm.hpp"
 #include "sim/scenario.hpp"
 
@@ -16,6 +17,11 @@ enum class ControllerKind { amlfc, fuzzy, pid, pid_tuned, afsmc, lqr };
 /// "amlfc", "fuzzy", "pid", "pid-tuned", "afsmc" or "lqr"; throws io::InputError naming the choices.
 ControllerKind parse_controller(const std::string& name);
 const char* to_string(ControllerKind k);
+
+/// The LQG that the lqr controller runs on this scenario (design::design_lqg, SPEC section 5): the
+/// nominal vehicle and rider, the scenario's sensors, outer loop and timing. The firmware gets the
+/// same matrices (src/pil/). Throws std::runtime_error if the design fails.
+core::LqgParams<double> lqg_params(const Scenario& s);
 
 /// One control sample, for the CSV.
 struct Sample {
