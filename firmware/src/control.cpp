@@ -8,9 +8,9 @@
 
 namespace fw {
 namespace {
-// Constructed at the first configuration, which sets every member anyway. Until then the slot is
-// zero, in .bss: a constinit object would sit in .data, with a 1.5 KB copy of its initial values
-// in flash for nothing.
+// Constructed at the first configuration (or LQG block), which sets every member it uses. Until
+// then the slot is zero, in .bss: a constinit object would sit in .data, with a copy of its
+// initial values in flash for nothing.
 union Slot {
   Slot() {}
   amlfc::link::TargetController<float> controller;
@@ -29,6 +29,9 @@ amlfc::link::TargetController<float>& controller() {
 
 amlfc::link::AckResult control_configure(const amlfc::link::ConfigMsg& config) {
   return controller().configure(config);
+}
+amlfc::link::AckResult control_lqg_block(const amlfc::link::LqgBlockMsg& block) {
+  return controller().lqg_block(block);
 }
 bool control_configured() { return g_constructed && g_slot.controller.configured(); }
 void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out) {

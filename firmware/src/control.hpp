@@ -7,6 +7,8 @@
 namespace fw {
 
 amlfc::link::AckResult control_configure(const amlfc::link::ConfigMsg& config);
+/// One block of the LQG's parameters (link::TargetController<float>::lqg_block).
+amlfc::link::AckResult control_lqg_block(const amlfc::link::LqgBlockMsg& block);
 bool control_configured();
 /// One control step (link::TargetController<float>::step).
 void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out);
@@ -15,6 +17,7 @@ void control_parameter_fault();
 /// What link::Station calls: the functions above.
 struct Control {
   amlfc::link::AckResult configure(const amlfc::link::ConfigMsg& c) { return control_configure(c); }
+  amlfc::link::AckResult lqg_block(const amlfc::link::LqgBlockMsg& b) { return control_lqg_block(b); }
   bool configured() const { return control_configured(); }
   void step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out) { control_step(in, out); }
   void parameter_fault() { control_parameter_fault(); }

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "amlfc/core/pwm.hpp"
+#include "sim/runner.hpp"
+#include "sim/scenario.hpp"
 
 using namespace amlfc;
 using namespace amlfc::link;
@@ -69,6 +71,25 @@ ConfigMsg config(ControllerId id) {
   return c;
 }
 
+/// The LQG the host's runner designs for the balance scenario (once: the design takes a while).
+const core::LqgParams<double>& balance_lqg() {
+  static const core::LqgParams<double> p = sim::lqg_params(sim::load_scenario("balance"));
+  return p;
+}
+
+/// Every block of `p` into `t`; false if one was refused.
+template <typename T> bool load(TargetController<T>& t, const core::LqgParams<double>& p) {
+  bool ok = true;
+  for (std::size_t i = 0; i < kLqgBlocks; ++i) ok = t.lqg_block(lqg_block(p, i)) == AckResult::ok && ok;
+  return ok;
+}
+
+/// A configuration that the target takes: for lqr with the balance LQG loaded first.
+template <typename T> AckResult configure(TargetController<T>& t, ControllerId id) {
+  if (id == ControllerId::lqr && !load(t, balance_lqg())) return AckResult::bad_lqg_block;
+  return t.configure(config(id));
+}
+
 } // namespace
 
 TEST(TargetController, AmlfcStepMatchesTheCoreHeadersDirectly) {
@@ -109,9 +130,7 @@ TEST(TargetController, RefusesABadConfigurationAndKeepsThePreviousOne) {
   c = config(ControllerId::amlfc);
   c.eta_m = 2.5f; // outside Theorem 1's (0, 2)
   EXPECT_EQ(t.configure(c), AckResult::bad_config);
-  c = config(ControllerId::lqr);
-  c.lqr_k[0] = NAN;
-  EXPECT_EQ(t.configure(c), AckResult::bad_config);
+  EXPECT_EQ(t.configure(config(ControllerId::lqr)), AckResult::incomplete_lqg); // no LQG sent
   EXPECT_FALSE(t.configured());
   EXPECT_EQ(t.configure(config(ControllerId::pid)), AckResult::ok);
   EXPECT_TRUE(t.configured());
@@ -121,7 +140,7 @@ TEST(TargetController, InvalidSensorFlagGivesMotorOffAndAnInvalidStatus) {
   for (const auto id : {ControllerId::amlfc, ControllerId::fuzzy, ControllerId::pid, ControllerId::afsmc,
                         ControllerId::lqr}) {
     TargetController<float> t;
-    ASSERT_EQ(t.configure(config(id)), AckResult::ok);
+    ASSERT_EQ(configure(t, id), AckResult::ok);
     SampleMsg s{};
     s.tilt_counts = 2300; // far from level: a valid controller would drive hard
     s.gyro_counts = 2048;
@@ -139,9 +158,7 @@ TEST(TargetController, EveryControllerPushesBackAgainstALean) {
   for (const auto id : {ControllerId::amlfc, ControllerId::fuzzy, ControllerId::pid, ControllerId::afsmc,
                         ControllerId::lqr}) {
     TargetController<float> t;
-    ConfigMsg c = config(id);
-    c.lqr_k = {-20.f, -2.f, -0.5f, -1.f}; // the sign of the nominal design's gains
-    ASSERT_EQ(t.configure(c), AckResult::ok);
+    ASSERT_EQ(configure(t, id), AckResult::ok);
     SampleMsg s{};
     s.tilt_counts = 2048 + 91; // +2 deg
     s.gyro_counts = 2048;
@@ -151,6 +168,121 @@ TEST(TargetController, EveryControllerPushesBackAgainstALean) {
     EXPECT_GT(out.duty_cmd, 0.f) << static_cast<int>(id);
     EXPECT_EQ(out.forward, 1) << static_cast<int>(id);
     EXPECT_GT(out.pwm_reg, 0) << static_cast<int>(id);
+  }
+}
+
+/// TargetController<T>'s lqr step against core::step on the parameters the blocks carry (the
+/// design rounded to float, then to T): the same conversion, the same readings, the same u to the
+/// bit. T = double checks the step's arithmetic; T = float is what the firmware runs.
+template <typename T> void lqg_matches_core_step() {
+  TargetController<T> t;
+  ASSERT_EQ(configure(t, ControllerId::lqr), AckResult::ok);
+  core::LqgParams<T> p;
+  for (std::size_t i = 0; i < core::kLqgValues; ++i)
+    core::lqg_value(p, i) = T(static_cast<float>(core::lqg_value(balance_lqg(), i)));
+  core::LqgState<T> st;
+  const core::AdcRange<T> tilt{T(-45), T(45), 12}, gyro{T(-300), T(300), 12};
+  constexpr T deg_per_rad = T(180) / T(3.14159265358979323846);
+  int saturated = 0;
+  for (int k = 0; k < 400; ++k) {
+    SampleMsg s{};
+    s.tilt_counts = static_cast<std::uint16_t>(2048 + (k % 41) - 20);
+    s.gyro_counts = static_cast<std::uint16_t>(2048 + (k % 13) - 6);
+    s.ref_deg = 0.05f * static_cast<float>(k % 9 - 4);
+    s.y_err_m = 0.01f * static_cast<float>(k % 17 - 8);
+    s.v_mps = 0.02f * static_cast<float>(k % 5 - 2);
+    TelemetryMsg out{};
+    t.step(s, out);
+    const T theta = core::to_units(tilt, s.tilt_counts), rate = core::to_units(gyro, s.gyro_counts);
+    const T e = T(s.ref_deg) - theta;
+    const auto u = core::step(p, st,
+                              core::LqgInput<T>{theta / deg_per_rad, rate / deg_per_rad, T(s.y_err_m),
+                                                T(s.v_mps), (e + theta) / deg_per_rad});
+    ASSERT_TRUE(u.valid()) << k;
+    ASSERT_EQ(out.status, 0) << k;
+    ASSERT_EQ(out.u, static_cast<float>(u.u)) << k;
+    ASSERT_EQ(out.duty_cmd, static_cast<float>(u.u)) << k; // LQR's duty as it is
+    const auto pwm = core::pwm_command(u.u);
+    ASSERT_EQ(out.pwm_reg, pwm.reg) << k;
+    ASSERT_EQ(out.forward != 0, pwm.forward) << k;
+    ASSERT_EQ(out.e_mean[2], 0.f) << "no fuzzy sets to report";
+    if (std::abs(u.u) >= T(1)) ++saturated;
+  }
+  EXPECT_LT(saturated, 400) << "the readings must exercise more than the clamp";
+}
+
+TEST(TargetController, LqgFromTheBlocksStepsAsTheCoreStepToTheBitInDouble) { lqg_matches_core_step<double>(); }
+TEST(TargetController, LqgFromTheBlocksStepsAsTheCoreStepToTheBitInFloat) { lqg_matches_core_step<float>(); }
+
+TEST(TargetController, LqrIsRefusedUntilEveryBlockOfOneLoadArrived) {
+  TargetController<float> t;
+  for (std::size_t i = 0; i < kLqgBlocks; ++i) {
+    if (i == 7) continue;
+    ASSERT_EQ(t.lqg_block(lqg_block(balance_lqg(), i)), AckResult::ok);
+  }
+  EXPECT_EQ(t.configure(config(ControllerId::lqr)), AckResult::incomplete_lqg);
+  EXPECT_FALSE(t.configured());
+  ASSERT_EQ(t.lqg_block(lqg_block(balance_lqg(), 7)), AckResult::ok); // the missing one, late
+  ASSERT_EQ(t.lqg_block(lqg_block(balance_lqg(), 7)), AckResult::ok); // and again: idempotent
+  EXPECT_EQ(t.configure(config(ControllerId::lqr)), AckResult::ok);
+  EXPECT_TRUE(t.configured());
+  // A load configures once: the same config again needs the blocks again, and is refused
+  // without stopping the LQG that runs.
+  EXPECT_EQ(t.configure(config(ControllerId::lqr)), AckResult::incomplete_lqg);
+  EXPECT_TRUE(t.configured());
+  // A new load starts from nothing: the first block stops the LQG, and one block is not a load.
+  ASSERT_EQ(t.lqg_block(lqg_block(balance_lqg(), 0)), AckResult::ok);
+  EXPECT_FALSE(t.configured());
+  EXPECT_EQ(t.configure(config(ControllerId::lqr)), AckResult::incomplete_lqg);
+}
+
+TEST(TargetController, ARefusedBlockLeavesTheRunningControllerAlone) {
+  TargetController<float> t;
+  ASSERT_EQ(t.configure(config(ControllerId::pid)), AckResult::ok);
+  LqgBlockMsg b = lqg_block(balance_lqg(), 2);
+  b.values[4] = NAN;
+  EXPECT_EQ(t.lqg_block(b), AckResult::bad_lqg_block);
+  b = lqg_block(balance_lqg(), 2);
+  b.offset = 27;
+  EXPECT_EQ(t.lqg_block(b), AckResult::bad_lqg_block);
+  EXPECT_TRUE(t.configured());
+  SampleMsg s{};
+  s.tilt_counts = 2048 + 91;
+  s.gyro_counts = 2048;
+  TelemetryMsg out{};
+  t.step(s, out);
+  EXPECT_GT(out.pwm_reg, 0); // still the PID
+}
+
+TEST(TargetController, AnLqgOutsideItsLimitsIsRefusedAtConfiguration) {
+  for (const auto bad : {0, 1, 2}) {
+    core::LqgParams<double> p = balance_lqg();
+    if (bad == 0) p.duty_limit = 1.5;
+    if (bad == 1) p.duty_limit = 0;
+    if (bad == 2) p.ts_s = -0.005;
+    TargetController<float> t;
+    ASSERT_TRUE(load(t, p)); // finite: every block is taken
+    EXPECT_EQ(t.configure(config(ControllerId::lqr)), AckResult::bad_config) << bad;
+    EXPECT_FALSE(t.configured());
+  }
+}
+
+TEST(TargetController, AnotherControllerAfterTheLqgHasItsOwnFreshState) {
+  // One slot for every controller: the LQG's values must not leak into the next one.
+  TargetController<float> t;
+  ASSERT_EQ(configure(t, ControllerId::lqr), AckResult::ok);
+  ASSERT_EQ(t.configure(config(ControllerId::amlfc)), AckResult::ok);
+  TargetController<float> fresh;
+  ASSERT_EQ(fresh.configure(config(ControllerId::amlfc)), AckResult::ok);
+  for (int k = 0; k < 50; ++k) {
+    SampleMsg s{};
+    s.tilt_counts = static_cast<std::uint16_t>(2048 + k % 7);
+    s.gyro_counts = 2048;
+    TelemetryMsg a{}, b{};
+    t.step(s, a);
+    fresh.step(s, b);
+    ASSERT_EQ(a.u, b.u) << k;
+    ASSERT_EQ(a.e_width[3], b.e_width[3]) << k;
   }
 }
 
@@ -269,6 +401,53 @@ TEST(Station, WatchdogTurnsTheMotorOffWhenSamplesStop) {
   r.send(r.sample(91), 2);
   EXPECT_EQ(r.station.state(), TargetState::running);
   EXPECT_GT(r.board.motor.reg, 0);
+}
+
+TEST(Station, LqgBlocksAreAckedAndTheFirstTurnsARunningMotorOff) {
+  Rig r;
+  r.send(config(ControllerId::pid), 0);
+  r.send(r.sample(91), 1);
+  ASSERT_GT(r.board.motor.reg, 0);
+  std::uint16_t seq = 2;
+  for (std::size_t i = 0; i < kLqgBlocks; ++i) {
+    r.send(lqg_block(balance_lqg(), i), seq);
+    const AckMsg a = r.reply<AckMsg>(r.board.sent.size() - 1);
+    EXPECT_EQ(a.request_seq, seq);
+    EXPECT_EQ(a.request_type, static_cast<std::uint8_t>(FrameType::lqg_block));
+    EXPECT_EQ(a.result, static_cast<std::uint8_t>(AckResult::ok));
+    EXPECT_EQ(r.station.state(), TargetState::unconfigured) << i;
+    EXPECT_EQ(r.board.motor.reg, 0) << i;
+    ++seq;
+  }
+  r.send(config(ControllerId::lqr), seq);
+  EXPECT_EQ(r.reply<AckMsg>(r.board.sent.size() - 1).result, static_cast<std::uint8_t>(AckResult::ok));
+  EXPECT_EQ(r.station.state(), TargetState::running);
+  r.send(r.sample(91), 0); // the new run numbers its samples afresh
+  const TelemetryMsg t = r.reply<TelemetryMsg>(r.board.sent.size() - 1);
+  EXPECT_EQ(t.status, 0);
+  EXPECT_EQ(t.forward, 1); // +2 deg lean: the LQG drives forward
+  EXPECT_GT(t.pwm_reg, 0);
+}
+
+TEST(Station, ADamagedBlockIsDroppedAndTheConfigRefusedUntilItIsSentAgain) {
+  Rig r;
+  std::uint16_t seq = 0;
+  std::array<std::uint8_t, kMaxFrame> buf{};
+  for (std::size_t i = 0; i < kLqgBlocks; ++i) {
+    const std::size_t n = encode(lqg_block(balance_lqg(), i), seq++, std::span<std::uint8_t>(buf));
+    if (i == 4) buf[40] ^= 0x10; // inside a value: only the CRC can tell
+    for (std::size_t k = 0; k < n; ++k) r.station.receive(buf[k], 0);
+  }
+  EXPECT_EQ(r.station.stats().bad_crc, 1u);
+  EXPECT_EQ(r.board.sent.size(), kLqgBlocks - 1); // no ack for the damaged one
+  r.send(config(ControllerId::lqr), seq++);
+  EXPECT_EQ(r.reply<AckMsg>(r.board.sent.size() - 1).result,
+            static_cast<std::uint8_t>(AckResult::incomplete_lqg));
+  EXPECT_EQ(r.station.state(), TargetState::unconfigured);
+  r.send(lqg_block(balance_lqg(), 4), seq++);
+  r.send(config(ControllerId::lqr), seq++);
+  EXPECT_EQ(r.reply<AckMsg>(r.board.sent.size() - 1).result, static_cast<std::uint8_t>(AckResult::ok));
+  EXPECT_EQ(r.station.state(), TargetState::running);
 }
 
 TEST(Station, StopAcknowledgesAndTurnsTheMotorOff) {

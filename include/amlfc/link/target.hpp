@@ -4,16 +4,18 @@
 /// reference of processor-in-the-loop runs (src/pil/). Freestanding: no heap, no exceptions, no
 /// I/O, no virtual dispatch; the board is a template parameter.
 ///
-///   TargetController<T>  the controllers of core/ behind one configure / step / fault interface:
-///                        ADC counts to units, e and de, the step, the output-to-duty mapping
-///                        and Algorithm 2's PWM register.
+///   TargetController<T>  the controllers of core/ behind one configure / lqg_block / step / fault
+///                        interface: ADC counts to units, e and de, the step, the output-to-duty
+///                        mapping and Algorithm 2's PWM register.
 ///   Station<C, B>        the frame handler: decoding, sequence checks, replies, the link
 ///                        watchdog that turns the motor off when samples stop arriving.
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
+#include <type_traits>
 
 #include "amlfc/core/adc.hpp"
 #include "amlfc/core/afsmc.hpp"
@@ -21,61 +23,96 @@
 #include "amlfc/core/lqr.hpp"
 #include "amlfc/core/pid.hpp"
 #include "amlfc/core/pwm.hpp"
+#include "amlfc/link/lqg_blocks.hpp"
 #include "amlfc/link/protocol.hpp"
 
 namespace amlfc::link {
 
-/// The controllers of core/ in precision T, configured from a ConfigMsg. Every controller's
-/// parameters and state live side by side (1.5 KB in float, no union: simpler, and within the
-/// 2 KB budget); only the configured one steps.
+/// The controllers of core/ in precision T, configured from a ConfigMsg. Only the configured
+/// controller's parameters and state exist, in one slot that configure() constructs (1.3 KB in
+/// float, the LQG's; side by side they would not fit the 2 KB budget). The LQG's parameters come
+/// before its config, in lqg_block frames, and are assembled in that slot.
 template <typename T> class TargetController {
 public:
   /// Takes a configuration; on anything but ok nothing changes (the previous one, if any, stays).
+  /// lqr needs every block of one LQG load first (incomplete_lqg), and each load configures once.
   AckResult configure(const ConfigMsg& c) {
     if (c.controller < static_cast<std::uint8_t>(ControllerId::amlfc) ||
         c.controller > static_cast<std::uint8_t>(ControllerId::lqr))
       return AckResult::unknown_controller;
     const core::AdcRange<T> tilt{T(c.tilt_lo_deg), T(c.tilt_hi_deg), c.tilt_bits};
     const core::AdcRange<T> gyro{T(c.gyro_lo_dps), T(c.gyro_hi_dps), c.gyro_bits};
-    auto amlfc = core::default_amlfc_params<T>();
-    amlfc.tau_p_s = T(c.tau_p_s);
-    amlfc.eta_m = T(c.eta_m);
-    amlfc.eta_v = T(c.eta_v);
-    amlfc.beta_init = T(c.beta_init);
-    amlfc.beta_max = T(c.beta_max);
-    amlfc.adj_deg = T(c.adj_deg);
-    amlfc.path = (c.flags & kActiveCell) ? core::Path::active_cell : core::Path::full_grid;
-    amlfc.paper_literal = (c.flags & kPaperLiteral) != 0;
-    const core::PidParams<T> pid{T(c.kp), T(c.ki), T(c.kd), T(c.u_max), T(c.i_limit)};
-    auto afsmc = core::default_afsmc_params<T>();
-    afsmc.u_max_v = T(c.supply_v); // the H-bridge's supply
-    core::LqrParams<T> lqr{};
-    bool lqr_ok = std::isfinite(c.lqr_duty_limit) && c.lqr_duty_limit > 0.0f && c.lqr_duty_limit <= 1.0f;
-    for (std::size_t i = 0; i < 4; ++i) {
-      lqr.k[i] = T(c.lqr_k[i]);
-      lqr_ok = lqr_ok && std::isfinite(c.lqr_k[i]);
+    if (!(core::valid(tilt) && core::valid(gyro) && std::isfinite(c.control_period_s) &&
+          c.control_period_s > 0.0f && std::isfinite(c.k_out) && std::isfinite(c.supply_v) &&
+          c.supply_v > 0.0f && c.link_timeout_ms > 0))
+      return AckResult::bad_config;
+    const auto id = static_cast<ControllerId>(c.controller);
+    switch (id) {
+    case ControllerId::amlfc:
+    case ControllerId::fuzzy: { // the fixed controller runs AMLFC's initial sets
+      auto p = core::default_amlfc_params<T>();
+      p.tau_p_s = T(c.tau_p_s);
+      p.eta_m = T(c.eta_m);
+      p.eta_v = T(c.eta_v);
+      p.beta_init = T(c.beta_init);
+      p.beta_max = T(c.beta_max);
+      p.adj_deg = T(c.adj_deg);
+      p.path = (c.flags & kActiveCell) ? core::Path::active_cell : core::Path::full_grid;
+      p.paper_literal = (c.flags & kPaperLiteral) != 0;
+      if (!core::valid_params(p)) return AckResult::bad_config;
+      if (id == ControllerId::amlfc)
+        std::construct_at(&slot_.amlfc, Amlfc{p, core::initial_state(p)});
+      else
+        std::construct_at(&slot_.fuzzy, Fuzzy{{p.initial, p.path}, {}});
+      break;
     }
-    lqr.duty_limit = T(c.lqr_duty_limit);
-    const bool ok = core::valid(tilt) && core::valid(gyro) && std::isfinite(c.control_period_s) &&
-                    c.control_period_s > 0.0f && std::isfinite(c.k_out) && std::isfinite(c.supply_v) &&
-                    c.supply_v > 0.0f && core::valid_params(amlfc) && core::valid_params(pid) &&
-                    core::valid_params(afsmc) && lqr_ok && c.link_timeout_ms > 0;
-    if (!ok) return AckResult::bad_config;
-    id_ = static_cast<ControllerId>(c.controller);
+    case ControllerId::pid: {
+      const core::PidParams<T> p{T(c.kp), T(c.ki), T(c.kd), T(c.u_max), T(c.i_limit)};
+      if (!core::valid_params(p)) return AckResult::bad_config;
+      std::construct_at(&slot_.pid, Pid{p, {}});
+      break;
+    }
+    case ControllerId::afsmc: {
+      auto p = core::default_afsmc_params<T>();
+      p.u_max_v = T(c.supply_v); // the H-bridge's supply
+      if (!core::valid_params(p)) return AckResult::bad_config;
+      std::construct_at(&slot_.afsmc, Afsmc{p, core::initial_state(p)});
+      break;
+    }
+    case ControllerId::lqr: // the slot holds a load in progress: complete, and usable?
+      if (configured_ || id_ != ControllerId::lqr || lqg_blocks_ != kLqgAllBlocks)
+        return AckResult::incomplete_lqg;
+      // Every value was checked finite as its block came (lqg_block_index): core::valid_params
+      // would scan the 317 again, for 480 bytes of flash.
+      if (!core::valid_limits(slot_.lqg.p)) return AckResult::bad_config;
+      slot_.lqg.s = {};
+      break;
+    }
+    id_ = id;
+    lqg_blocks_ = 0; // a load configures once; the next block starts another
     ts_s_ = T(c.control_period_s);
     k_out_ = T(c.k_out);
     supply_v_ = T(c.supply_v);
     tilt_ = tilt;
     gyro_ = gyro;
-    amlfc_p_ = amlfc;
-    amlfc_s_ = core::initial_state(amlfc_p_);
-    fuzzy_p_ = {amlfc.initial, amlfc.path};
-    pid_p_ = pid;
-    pid_s_ = {};
-    afsmc_p_ = afsmc;
-    afsmc_s_ = core::initial_state(afsmc_p_);
-    lqr_p_ = lqr;
     configured_ = true;
+    return AckResult::ok;
+  }
+
+  /// One block of the LQG's parameters (link/lqg_blocks.hpp). The first block of a load takes the
+  /// slot: whatever controller ran is no longer configured (the motor goes off, Station::handle),
+  /// until a config. A block that is not the layout's changes nothing.
+  AckResult lqg_block(const LqgBlockMsg& b) {
+    const int index = lqg_block_index(b);
+    if (index < 0) return AckResult::bad_lqg_block;
+    if (configured_ || id_ != ControllerId::lqr) {
+      configured_ = false;
+      id_ = ControllerId::lqr;
+      std::construct_at(&slot_.lqg);
+      lqg_blocks_ = 0;
+    }
+    store_lqg_block(slot_.lqg.p, b);
+    lqg_blocks_ = static_cast<std::uint16_t>(lqg_blocks_ | (1u << index));
     return AckResult::ok;
   }
 
@@ -95,30 +132,36 @@ public:
     const T theta_deg = (in.flags & kTiltInvalid) ? nan : core::to_units(tilt_, in.tilt_counts);
     const T rate_dps = (in.flags & kGyroInvalid) ? nan : core::to_units(gyro_, in.gyro_counts);
     const T e = T(in.ref_deg) - theta_deg, de = T(in.ref_rate_dps) - rate_dps;
-    const core::FuzzySystem<T, 5, 5>* sys = &fuzzy_p_.sys;
+    const core::FuzzySystem<T, 5, 5>* sys = nullptr; // the sets reported, for the fuzzy controllers
     core::ControlOutput<T> u;
     out.p_e = out.beta_m = out.beta_v = 0;
     switch (id_) {
     case ControllerId::amlfc: {
       core::AmlfcTelemetry<T, 5, 5> tel;
-      u = core::step(amlfc_p_, amlfc_s_, e, de, &tel);
-      sys = &amlfc_s_.sys;
+      u = core::step(slot_.amlfc.p, slot_.amlfc.s, e, de, &tel);
+      sys = &slot_.amlfc.s.sys;
       out.p_e = float(tel.p_e);
-      out.beta_m = float(amlfc_s_.beta_m);
-      out.beta_v = float(amlfc_s_.beta_v);
+      out.beta_m = float(slot_.amlfc.s.beta_m);
+      out.beta_v = float(slot_.amlfc.s.beta_v);
       break;
     }
-    case ControllerId::fuzzy: u = core::step(fuzzy_p_, fuzzy_s_, e, de); break;
-    case ControllerId::pid: u = core::step(pid_p_, pid_s_, e, de, ts_s_); break;
+    case ControllerId::fuzzy:
+      u = core::step(slot_.fuzzy.p, slot_.fuzzy.s, e, de);
+      sys = &slot_.fuzzy.p.sys;
+      break;
+    case ControllerId::pid: u = core::step(slot_.pid.p, slot_.pid.s, e, de, ts_s_); break;
     case ControllerId::afsmc:
       // theta''_ref = 0, as on the host (src/sim/runner.cpp says why): the outer loop's reference
       // differenced twice feeds AFSMC's own previous output back.
-      u = core::step(afsmc_p_, afsmc_s_, core::AfsmcInput<T>{e, de, theta_deg, rate_dps, T(0)}, ts_s_);
+      u = core::step(slot_.afsmc.p, slot_.afsmc.s, core::AfsmcInput<T>{e, de, theta_deg, rate_dps, T(0)},
+                     ts_s_);
       break;
     case ControllerId::lqr:
-      u = core::step(
-          lqr_p_, lqr_s_,
-          core::LqrInput<T>{theta_deg / deg_per_rad, rate_dps / deg_per_rad, T(in.y_err_m), T(in.v_mps)});
+      // As the host's runner: the readings in SI, and theta_ref as e + theta (to rounding), the
+      // shared outer loop's lean that eq. 23 measures against.
+      u = core::step(slot_.lqg.p, slot_.lqg.s,
+                     core::LqgInput<T>{theta_deg / deg_per_rad, rate_dps / deg_per_rad, T(in.y_err_m),
+                                       T(in.v_mps), (e + theta_deg) / deg_per_rad});
       break;
     }
     // The output-to-duty mapping of each controller: -k_out U for the model-free ones (SPEC
@@ -151,11 +194,11 @@ public:
     out.status = static_cast<std::uint8_t>(u.status);
     out.u = float(u.u);
     out.duty_cmd = float(duty);
-    for (std::size_t k = 0; k < 5; ++k) {
-      out.e_mean[k] = float(sys->e.mean[k]);
-      out.e_width[k] = float(sys->e.width[k]);
-      out.de_mean[k] = float(sys->de.mean[k]);
-      out.de_width[k] = float(sys->de.width[k]);
+    for (std::size_t k = 0; k < 5; ++k) { // 0 for the controllers without fuzzy sets
+      out.e_mean[k] = sys ? float(sys->e.mean[k]) : 0.0f;
+      out.e_width[k] = sys ? float(sys->e.width[k]) : 0.0f;
+      out.de_mean[k] = sys ? float(sys->de.mean[k]) : 0.0f;
+      out.de_width[k] = sys ? float(sys->de.width[k]) : 0.0f;
     }
   }
 
@@ -164,32 +207,47 @@ public:
   /// broken sets stop firing. No effect on the controllers without these sets.
   void parameter_fault() {
     if (!configured_ || (id_ != ControllerId::amlfc && id_ != ControllerId::fuzzy)) return;
-    auto& sys = id_ == ControllerId::amlfc ? amlfc_s_.sys : fuzzy_p_.sys;
+    auto& sys = id_ == ControllerId::amlfc ? slot_.amlfc.s.sys : slot_.fuzzy.p.sys;
     sys.e.mean[0] = sys.e.width[0] = T(0);
     sys.de.mean[0] = sys.de.width[0] = T(0);
-    if (id_ == ControllerId::fuzzy) core::disable_degenerate_sets(fuzzy_p_.sys);
+    if (id_ == ControllerId::fuzzy) core::disable_degenerate_sets(slot_.fuzzy.p.sys);
   }
 
 private:
+  template <typename P, typename S> struct Held {
+    P p;
+    S s;
+  };
+  using Amlfc = Held<core::AmlfcParams<T>, core::AmlfcState<T>>;
+  using Fuzzy = Held<core::FuzzyParams<T>, core::FuzzyState>;
+  using Pid = Held<core::PidParams<T>, core::PidState<T>>;
+  using Afsmc = Held<core::AfsmcParams<T>, core::AfsmcState<T>>;
+  using Lqg = Held<core::LqgParams<T>, core::LqgState<T>>;
+  /// One controller at a time: the member id_ names, constructed by configure() (or, for the
+  /// LQG, by its first block). Plain data, so replacing a member needs no destructor.
+  union Slot {
+    Slot() {} // nothing is held until configure()
+    Amlfc amlfc;
+    Fuzzy fuzzy;
+    Pid pid;
+    Afsmc afsmc;
+    Lqg lqg;
+  };
+  static_assert(std::is_trivially_destructible_v<Amlfc> && std::is_trivially_destructible_v<Fuzzy> &&
+                std::is_trivially_destructible_v<Pid> && std::is_trivially_destructible_v<Afsmc> &&
+                std::is_trivially_destructible_v<Lqg>);
+
   // configure() sets every member: until then they only have to be harmless.
-  ControllerId id_{};
-  bool configured_ = false;
+  ControllerId id_{};            // what the slot holds (configured or not)
+  bool configured_ = false;      // the slot's controller runs
+  std::uint16_t lqg_blocks_ = 0; // bit i: block i of the LQG load in the slot arrived
   T ts_s_{}, k_out_{}, supply_v_{};
   core::AdcRange<T> tilt_{};
   core::AdcRange<T> gyro_{};
-  core::AmlfcParams<T> amlfc_p_{};
-  core::AmlfcState<T> amlfc_s_{};
-  core::FuzzyParams<T> fuzzy_p_{};
-  core::FuzzyState fuzzy_s_{};
-  core::PidParams<T> pid_p_{};
-  core::PidState<T> pid_s_{};
-  core::AfsmcParams<T> afsmc_p_{};
-  core::AfsmcState<T> afsmc_s_{};
-  core::LqrParams<T> lqr_p_{};
-  core::LqrState lqr_s_{};
+  Slot slot_;
 };
 
-/// The frame handler. `Control` has configure / step / parameter_fault / configured as
+/// The frame handler. `Control` has configure / lqg_block / step / parameter_fault / configured as
 /// TargetController; `Board` provides
 ///   void send(std::span<const std::uint8_t> frame);          // to the host
 ///   template <class F> std::uint32_t measure(F&& f);          // runs f, returns counter ticks
@@ -279,6 +337,19 @@ private:
         state_ = TargetState::running;
         last_sample_ms_ = now_ms;
         stats_.steps = stats_.max_step_cycles = 0;
+      }
+      ack(f, r);
+      return;
+    }
+    case FrameType::lqg_block: {
+      LqgBlockMsg b{};
+      if (!decode(f.payload, b)) return;
+      const bool was_configured = control_.configured();
+      const AckResult r = control_.lqg_block(b);
+      if (was_configured && !control_.configured()) { // the load took the running controller's slot
+        state_ = TargetState::unconfigured;
+        motor_ = {};
+        board_.drive(motor_);
       }
       ack(f, r);
       return;
