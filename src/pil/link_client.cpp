@@ -32,6 +32,18 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+std::string ack_name(int result) {
+  switch (static_cast<link::AckResult>(result)) {
+  case link::AckResult::ok: return "ok";
+  case link::AckResult::bad_config: return "bad_config";
+  case link::AckResult::unknown_controller: return "unknown_controller";
+  case link::AckResult::not_configured: return "not_configured";
+  case link::AckResult::incomplete_lqg: return "incomplete_lqg";
+  case link::AckResult::bad_lqg_block: return "bad_lqg_block";
+  }
+  return "result " + std::to_string(result);
+}
+
 } // namespace
 
 // --- LocalTarget -------------------------------------------------------------------------------------
@@ -302,15 +314,36 @@ const link::HelloMsg& LinkClient::wait_hello() {
   return hello_;
 }
 
-void LinkClient::configure(const link::ConfigMsg& c) {
-  const std::uint16_t seq = send(c);
+template <typename Msg> int LinkClient::request(const Msg& m, int retries) {
+  std::array<std::uint8_t, link::kMaxFrame> buf{};
+  const std::uint16_t seq = tx_seq_++;
+  const std::size_t n = link::encode(m, seq, std::span<std::uint8_t>(buf));
   link::AckMsg ack{};
-  const bool ok = await(link::FrameType::ack, o_.reply_timeout_s, [&](std::span<const std::uint8_t> p) {
-    return link::decode(p, ack) && ack.request_seq == seq;
-  });
-  if (!ok) fail("the target did not answer the configuration");
-  if (ack.result != static_cast<std::uint8_t>(link::AckResult::ok))
-    fail("the target refused the configuration (result " + std::to_string(ack.result) + ")");
+  for (int attempt = 0; attempt <= retries; ++attempt) {
+    if (attempt > 0) ++c_.resent;
+    t_.write(std::span<const std::uint8_t>(buf.data(), n));
+    if (await(link::FrameType::ack, o_.reply_timeout_s, [&](std::span<const std::uint8_t> p) {
+          return link::decode(p, ack) && ack.request_seq == seq;
+        }))
+      return ack.result;
+  }
+  return -1;
+}
+
+void LinkClient::load_lqg(const core::LqgParams<double>& p) {
+  for (std::size_t i = 0; i < link::kLqgBlocks; ++i) {
+    const int r = request(link::lqg_block(p, i), o_.retries);
+    if (r < 0) fail("the target did not answer LQG block " + std::to_string(i));
+    if (r != static_cast<int>(link::AckResult::ok))
+      fail("the target refused LQG block " + std::to_string(i) + " (" + ack_name(r) + ")");
+  }
+}
+
+void LinkClient::configure(const link::ConfigMsg& c) {
+  const int r = request(c, 0);
+  if (r < 0) fail("the target did not answer the configuration");
+  if (r != static_cast<int>(link::AckResult::ok))
+    fail("the target refused the configuration (" + ack_name(r) + ")");
   config_ = c;
 }
 
@@ -375,11 +408,7 @@ sim::RemoteOutput LinkClient::step(const sim::RemoteInput& in, sim::Sample& row)
 }
 
 void LinkClient::parameter_fault() {
-  const std::uint16_t seq = send(link::FaultMsg{});
-  link::AckMsg ack{};
-  if (!await(link::FrameType::ack, o_.reply_timeout_s,
-             [&](std::span<const std::uint8_t> p) { return link::decode(p, ack) && ack.request_seq == seq; }))
-    fail("the target did not acknowledge the parameter fault");
+  if (request(link::FaultMsg{}, 0) < 0) fail("the target did not acknowledge the parameter fault");
 }
 
 link::StatsMsg LinkClient::query_stats() {
@@ -391,12 +420,6 @@ link::StatsMsg LinkClient::query_stats() {
   return s;
 }
 
-bool LinkClient::stop() {
-  const std::uint16_t seq = send(link::StopMsg{});
-  link::AckMsg ack{};
-  return await(link::FrameType::ack, o_.reply_timeout_s, [&](std::span<const std::uint8_t> p) {
-    return link::decode(p, ack) && ack.request_seq == seq;
-  });
-}
+bool LinkClient::stop() { return request(link::StopMsg{}, 0) >= 0; }
 
 } // namespace amlfc::pil

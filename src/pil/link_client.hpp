@@ -6,8 +6,9 @@
 ///   LocalTarget   the target's code (link::Station + TargetController<float>) in this process:
 ///                 the host-only float reference of a processor-in-the-loop run, frame for frame.
 ///   QemuTarget    qemu-system-arm running the firmware image, its UART0 on a socket pair.
-///   LinkClient    hello, config, one sample per control step, fault, stats, stop; retries a
-///                 sample whose answer does not come, and counts what the link did.
+///   LinkClient    hello, the LQG's blocks, config, one sample per control step, fault, stats,
+///                 stop; retries a sample or block whose answer does not come, and counts what
+///                 the link did.
 
 #include <cstdint>
 #include <deque>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "amlfc/core/lqr.hpp"
 #include "amlfc/link/protocol.hpp"
 #include "amlfc/link/target.hpp"
 #include "sim/runner.hpp"
@@ -126,6 +128,11 @@ public:
   LinkClient(Transport& t, const Options& o);
   /// Waits for the target's hello (throws LinkError on timeout or a protocol mismatch).
   const link::HelloMsg& wait_hello();
+  /// Sends the LQG's parameters, rounded to float, as the lqg_block frames of
+  /// link/lqg_blocks.hpp, for an lqr configuration to follow. Each is acknowledged; one whose
+  /// answer does not come is sent again (a block is idempotent). Throws LinkError if one is
+  /// refused or never answered.
+  void load_lqg(const core::LqgParams<double>& p);
   /// Sends the configuration; throws LinkError if it is refused or not answered.
   void configure(const link::ConfigMsg& c);
   sim::RemoteOutput step(const sim::RemoteInput& in, sim::Sample& row) override;
@@ -160,6 +167,9 @@ private:
   std::deque<Received> inbox_;
 
   template <typename Msg> std::uint16_t send(const Msg& m);
+  /// Sends a request answered by ack up to 1 + `retries` times (the same seq); the ack's result,
+  /// or -1 if none came.
+  template <typename Msg> int request(const Msg& m, int retries);
   /// Reads until a frame of `type` for which accept(payload) is true arrives, or timeout_s passes
   /// (false). Other frames are counted and dropped.
   template <typename Accept> bool await(link::FrameType type, double timeout_s, Accept&& accept);

@@ -14,7 +14,6 @@
 #include <map>
 #include <sstream>
 
-#include "design/lqr_design.hpp"
 #include "sim/tune.hpp"
 
 extern char** environ;
@@ -108,12 +107,18 @@ link::ConfigMsg make_config(const sim::Scenario& s, sim::ControllerKind kind) {
   c.kd = f(pid.kd);
   c.u_max = f(pid.u_max);
   c.i_limit = f(pid.i_limit);
-  if (kind == sim::ControllerKind::lqr) { // the runner's nominal design: default vehicle, 100 kg rider
-    const auto lqr = design::lqr_params(design::design_lqr(sim::WipParams{}, s.run.control_period_s));
-    for (std::size_t i = 0; i < 4; ++i) c.lqr_k[i] = f(lqr.k[i]);
-    c.lqr_duty_limit = f(lqr.duty_limit);
-  }
   return c;
+}
+
+TargetSetup make_setup(const sim::Scenario& s, sim::ControllerKind kind) {
+  TargetSetup t{make_config(s, kind), std::nullopt};
+  if (kind == sim::ControllerKind::lqr) t.lqg = sim::lqg_params(s);
+  return t;
+}
+
+void send_setup(LinkClient& client, const TargetSetup& setup) {
+  if (setup.lqg) client.load_lqg(*setup.lqg);
+  client.configure(setup.config);
 }
 
 RunDelta compare_runs(const sim::RunResult& a, const sim::RunResult& b) {
@@ -151,24 +156,24 @@ StepCost step_cost(const std::vector<std::uint32_t>& cycles, const link::HelloMs
 
 PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o) {
   PilResult r;
-  const link::ConfigMsg config = make_config(s, kind);
   // QEMU first: a missing QEMU or image is reported before any work, and it boots while the
   // host-only runs are computed.
   const auto t0 = std::chrono::steady_clock::now();
   QemuTarget qemu(o.qemu);
   const auto h0 = std::chrono::steady_clock::now();
+  const TargetSetup setup = make_setup(s, kind); // the float twin and the target get the same
   r.host_double = sim::run(s, kind, true);
   {
     LocalTarget local;
     LinkClient client(local, o.link);
     client.wait_hello();
-    client.configure(config);
+    send_setup(client, setup);
     r.host_float = sim::run(s, kind, true, &client);
   }
   const auto h1 = std::chrono::steady_clock::now();
   LinkClient client(qemu, o.link);
   r.hello = client.wait_hello();
-  client.configure(config);
+  send_setup(client, setup);
   r.pil = sim::run(s, kind, true, &client);
   r.target_stats = client.query_stats();
   r.host_counters = client.counters();

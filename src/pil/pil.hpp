@@ -5,6 +5,7 @@
 /// And what the image costs: flash, RAM, stack, heap, instructions per control step.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,17 @@ namespace amlfc::pil {
 
 /// The target's configuration for a scenario and controller: what the runner's own Controller
 /// is built from (the scenario's [controller], [pid] or the tuned gains, [drive] k_out, the
-/// supply, the ADC ranges, the LQR designed on the nominal vehicle), in float.
+/// supply, the ADC ranges), in float. The LQG's matrices travel apart (TargetSetup).
 link::ConfigMsg make_config(const sim::Scenario& s, sim::ControllerKind kind);
+
+/// Everything the target is sent before a run.
+struct TargetSetup {
+  link::ConfigMsg config;
+  std::optional<core::LqgParams<double>> lqg; // lqr only: sim::lqg_params, the runner's own design
+};
+TargetSetup make_setup(const sim::Scenario& s, sim::ControllerKind kind);
+/// Sends it: the LQG's blocks (LinkClient::load_lqg), then the config. Throws LinkError.
+void send_setup(LinkClient& client, const TargetSetup& setup);
 
 /// How two runs of one scenario differ, sample by sample.
 struct RunDelta {

@@ -105,6 +105,29 @@ TEST(Pil, BalanceForTwentySecondsMatchesTheHostFloatRun) {
               wall);
 }
 
+TEST(Pil, LqrRunsTheHostsLqgOnTheTargetAndMatchesTheHostFloatRun) {
+  // The LQG's 317 values go over the link in 13 blocks before the config; the target then runs
+  // exactly what the host's runner runs, in float.
+  REQUIRE_TARGET();
+  auto s = sim::load_scenario("balance");
+  s.run.duration_s = 5;
+  s.run.rmse_samples = s.run.duration_s / s.run.control_period_s;
+  PilOptions o;
+  o.qemu = options();
+  const PilResult r = run_pil(s, sim::ControllerKind::lqr, o);
+  EXPECT_FALSE(r.pil.metrics.fell);
+  EXPECT_EQ(r.pil.metrics.invalid_outputs, 0);
+  EXPECT_LE(r.vs_float.delta_rmse_deg, 1e-3) << "the issue's bound";
+  EXPECT_EQ(r.vs_float.differing_pwm, 0) << "every PWM register as on the host in float";
+  EXPECT_LT(r.vs_double.delta_rmse_deg, 0.02 * r.host_double.metrics.rmse_deg + 1e-3);
+  EXPECT_EQ(r.qemu_exit, 0);
+  EXPECT_EQ(r.target_stats.steps, r.pil.samples.size());
+  EXPECT_GT(r.cost.min, 1000); // a 13-state estimate and its update: counted, not the old 259
+  std::printf("PIL lqr balance 5 s: dRMSE vs float %.3g, vs double %.3g deg, %.0f instructions per step "
+              "(min %.0f, max %.0f)\n",
+              r.vs_float.delta_rmse_deg, r.vs_double.delta_rmse_deg, r.cost.mean, r.cost.min, r.cost.max);
+}
+
 TEST(Firmware, CountsDamagedLostReplayedAndStaleFramesAndStopsTheMotorWhenSamplesStop) {
   REQUIRE_TARGET();
   Raw r;

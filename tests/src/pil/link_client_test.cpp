@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "pil/pil.hpp"
@@ -31,7 +32,7 @@ sim::RunResult run_local(const sim::Scenario& s, sim::ControllerKind kind, Trans
   o.retries = 5;
   LinkClient c(wrap ? *wrap : t, o);
   c.wait_hello();
-  c.configure(make_config(s, kind));
+  send_setup(c, make_setup(s, kind));
   return sim::run(s, kind, true, &c);
 }
 
@@ -70,9 +71,7 @@ TEST(LinkClient, FloatTwinOfEveryControllerStaysCloseToTheHostDoubleRun) {
   // The target has no supervisor yet (docs/FIRMWARE.md); without the pushback the host's
   // supervisor only passes the duty on, since nothing faults in balance.
   s.supervisor.pushback_deg = 0;
-  // Not lqr: the host's LQR baseline is now the LQG through the sensor path (src/design/lqg_design),
-  // while the target still runs the full-state LQR gain; porting the LQG is open (docs/FIRMWARE.md).
-  for (const char* name : {"amlfc", "fuzzy", "pid", "pid-tuned", "afsmc"}) {
+  for (const char* name : {"amlfc", "fuzzy", "pid", "pid-tuned", "afsmc", "lqr"}) {
     const auto kind = sim::parse_controller(name);
     const auto f = run_local(s, kind);
     const auto d = sim::run(s, kind, true);
@@ -123,6 +122,68 @@ TEST(LinkClient, LostAndCorruptedFramesAreRetriedAndTheRunIsUnchanged) {
   EXPECT_EQ(st.steps, clean.samples.size());
   EXPECT_GT(c.counters().resent, 20u);
   EXPECT_GT(c.counters().decoder.bad_crc, 5u);
+}
+
+TEST(LinkClient, LqgBlocksLostOrDamagedOnTheWayAreSentAgainAndTheRunIsUnchanged) {
+  const auto s = short_scenario("balance", 2);
+  const auto clean = run_local(s, sim::ControllerKind::lqr);
+  /// Loses the 4th write (block 3), flips a bit in the 8th (block 6, after block 3's resend) and
+  /// in the answer to the 11th (block 8's ack): each costs a resend.
+  class Spoiler : public Transport {
+  public:
+    explicit Spoiler(LocalTarget& t) : t_(t) {}
+    void write(std::span<const std::uint8_t> bytes) override {
+      ++writes_;
+      if (writes_ == 4) return;
+      std::vector<std::uint8_t> b(bytes.begin(), bytes.end());
+      if (writes_ == 8) b[20] ^= 0x01;
+      t_.write(b);
+    }
+    std::size_t read(std::span<std::uint8_t> buf, double timeout_s) override {
+      const std::size_t n = t_.read(buf, timeout_s);
+      if (n > 0 && writes_ == 11 && !spoilt_) {
+        buf[n - 1] ^= 0x01;
+        spoilt_ = true;
+      }
+      return n;
+    }
+    LocalTarget& t_;
+    int writes_ = 0;
+    bool spoilt_ = false;
+  };
+  LocalTarget target;
+  Spoiler spoiler(target);
+  const auto damaged = run_local(s, sim::ControllerKind::lqr, &spoiler, &target);
+  EXPECT_EQ(sim::to_csv(damaged), sim::to_csv(clean));
+  EXPECT_EQ(target.stats().bad_crc, 1u);
+  EXPECT_EQ(target.stats().steps, clean.samples.size());
+}
+
+TEST(LinkClient, ARefusedLqgBlockIsAnErrorThatNamesIt) {
+  LocalTarget target;
+  LinkClient c(target, {});
+  c.wait_hello();
+  auto setup = make_setup(short_scenario("balance", 1), sim::ControllerKind::lqr);
+  ASSERT_TRUE(setup.lqg.has_value());
+  setup.lqg->l[5][1] = std::numeric_limits<double>::infinity(); // value 221 + 5 x 3 + 1: block 9
+  try {
+    send_setup(c, setup);
+    FAIL() << "a non-finite LQG was taken";
+  } catch (const LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("refused LQG block 9 (bad_lqg_block)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LinkClient, AnLqrConfigWithoutTheBlocksIsRefusedByName) {
+  LocalTarget target;
+  LinkClient c(target, {});
+  c.wait_hello();
+  try {
+    c.configure(make_config(short_scenario("balance", 1), sim::ControllerKind::lqr));
+    FAIL() << "lqr configured without its LQG";
+  } catch (const LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("incomplete_lqg"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LinkClient, AnUnansweredSampleEndsTheRunWithAClearError) {
@@ -188,8 +249,16 @@ TEST(MakeConfig, CarriesTheScenarioAndTheTunedGains) {
   const auto tuned = make_config(s, sim::ControllerKind::pid_tuned);
   EXPECT_EQ(tuned.controller, static_cast<std::uint8_t>(link::ControllerId::pid));
   EXPECT_NE(tuned.kp, make_config(s, sim::ControllerKind::pid).kp);
-  const auto lqr = make_config(s, sim::ControllerKind::lqr);
-  EXPECT_LT(lqr.lqr_k[0], 0.f); // forward lean, forward drive
+  EXPECT_FALSE(make_setup(s, sim::ControllerKind::pid).lqg.has_value());
+  const auto lqr = make_setup(s, sim::ControllerKind::lqr);
+  EXPECT_EQ(lqr.config.controller, static_cast<std::uint8_t>(link::ControllerId::lqr));
+  ASSERT_TRUE(lqr.lqg.has_value());
+  // The runner's own design, not a copy of its setup: the same matrices to the bit.
+  const auto runner = sim::lqg_params(s);
+  EXPECT_EQ(lqr.lqg->a, runner.a);
+  EXPECT_EQ(lqr.lqg->l, runner.l);
+  EXPECT_EQ(lqr.lqg->k, runner.k);
+  EXPECT_EQ(lqr.lqg->ts_s, s.run.control_period_s);
 }
 
 TEST(StepCost, ConvertsTicksToInstructions) {
