@@ -208,9 +208,7 @@ struct ConfigMsg {
   float tau_p_s = 0.1f, eta_m = 1, eta_v = 1, beta_init = 0.02f, beta_max = 0.2f, adj_deg = 0.1f;
   // PID (the scenario's [pid] keys, or the tuned gains)
   float kp = 0.2f, ki = 0.1f, kd = 0.2f, u_max = 1, i_limit = 10;
-  // LQR (designed on the host; units of core::LqrParams)
-  std::array<float, 4> lqr_k{};
-  float lqr_duty_limit = 1;
+  // lqr: the LQG's parameters come before this frame, in lqg_block frames (link/lqg_blocks.hpp)
   template <typename S, typename V> static constexpr void visit(S& s, V& v) {
     v(s.controller);
     v(s.flags);
@@ -235,8 +233,6 @@ struct ConfigMsg {
     v(s.kd);
     v(s.u_max);
     v(s.i_limit);
-    v(s.lqr_k);
-    v(s.lqr_duty_limit);
   }
 };
 
