@@ -82,8 +82,8 @@ public:
     case ControllerId::lqr: // the slot holds a load in progress: complete, and usable?
       if (configured_ || id_ != ControllerId::lqr || lqg_blocks_ != kLqgAllBlocks)
         return AckResult::incomplete_lqg;
-      // Every value was checked finite as its block came (lqg_block_index): core::valid_params
-      // would scan the 317 again, for 480 bytes of flash.
+      // Every value was checked finite as its block came (lqg_block_index); core::valid_params
+      // would scan the 317 again, in flash the target is short of.
       if (!core::valid_limits(slot_.lqg.p)) return AckResult::bad_config;
       slot_.lqg.s = {};
       break;
