@@ -156,6 +156,7 @@ enum class FrameType : std::uint8_t {
   fault = 0x03,  // inject the parameter fault of the parameter-uncertainty scenario; answered by ack
   query = 0x04,  // ask for the counters; answered by stats
   stop = 0x05,   // end the run: the target answers ack, then exits (semihosting) with code 0
+  lqg_block = 0x06, // part of the LQG's parameters, sent before the config of an lqr run; answered by ack
   // target -> host
   hello = 0x80,     // sent once at boot
   ack = 0x81,       // config, fault or stop done (or refused)
@@ -175,7 +176,14 @@ enum class TargetState : std::uint8_t {
   link_lost = 2,    // no valid sample for link_timeout_ms: motor off until the next sample
 };
 
-enum class AckResult : std::uint8_t { ok = 0, bad_config = 1, unknown_controller = 2, not_configured = 3 };
+enum class AckResult : std::uint8_t {
+  ok = 0,
+  bad_config = 1,
+  unknown_controller = 2,
+  not_configured = 3,
+  incomplete_lqg = 4, // an lqr config before every lqg_block of one load arrived
+  bad_lqg_block = 5,  // a block that is not one of the layout's (total, offset, count) or not finite
+};
 
 /// Sample flag bits: the sensor's status line says the reading is not valid (the simulator's NaN
 /// fault); the target then treats the reading as non-finite. kRiderPresent is the footpad switch.
@@ -218,9 +226,7 @@ struct ConfigMsg {
   float tau_p_s = 0.1f, eta_m = 1, eta_v = 1, beta_init = 0.02f, beta_max = 0.2f, adj_deg = 0.1f;
   // PID (the scenario's [pid] keys, or the tuned gains)
   float kp = 0.2f, ki = 0.1f, kd = 0.2f, u_max = 1, i_limit = 10;
-  // LQR (designed on the host; units of core::LqrParams)
-  std::array<float, 4> lqr_k{};
-  float lqr_duty_limit = 1;
+  // lqr: the LQG's parameters come before this frame, in lqg_block frames (link/lqg_blocks.hpp)
   // The safety supervisor's thresholds (the scenario's [supervisor] keys)
   core::SupervisorParams<float> supervisor{};
   template <typename S, typename V> static constexpr void visit(S& s, V& v) {
@@ -247,8 +253,6 @@ struct ConfigMsg {
     v(s.kd);
     v(s.u_max);
     v(s.i_limit);
-    v(s.lqr_k);
-    v(s.lqr_duty_limit);
     v(s.supervisor);
   }
 };
@@ -360,6 +364,26 @@ struct StatsMsg {
   }
 };
 
+/// Values of one lqg_block frame: 26 floats keep its payload (109 bytes) within the longest frame's.
+inline constexpr std::size_t kLqgBlockValues = 26;
+
+/// One block of the LQG's parameters: values [offset, offset + count) of the one order of
+/// core::lqg_value (link/lqg_blocks.hpp builds and stores them). Blocks start at
+/// multiples of kLqgBlockValues and are full but for the last; values past count are 0.
+struct LqgBlockMsg {
+  static constexpr FrameType type = FrameType::lqg_block;
+  std::uint16_t total = 0;  // values of the whole layout as the sender knows it (core::kLqgValues)
+  std::uint16_t offset = 0; // index of values[0]
+  std::uint8_t count = 0;   // values used, 1..kLqgBlockValues
+  std::array<float, kLqgBlockValues> values{};
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    v(s.total);
+    v(s.offset);
+    v(s.count);
+    v(s.values);
+  }
+};
+
 /// Requests without a payload.
 template <FrameType Type> struct EmptyMsg {
   static constexpr FrameType type = Type;
@@ -382,6 +406,7 @@ constexpr int payload_length(std::uint8_t type) {
   switch (static_cast<FrameType>(type)) {
   case FrameType::config: return static_cast<int>(payload_size<ConfigMsg>());
   case FrameType::sample: return static_cast<int>(payload_size<SampleMsg>());
+  case FrameType::lqg_block: return static_cast<int>(payload_size<LqgBlockMsg>());
   case FrameType::fault:
   case FrameType::query:
   case FrameType::stop: return 0;
@@ -399,6 +424,7 @@ inline constexpr std::size_t kMaxPayload = payload_size<TelemetryMsg>() > payloa
                                                : payload_size<ConfigMsg>();
 static_assert(kMaxPayload <= 255, "the length field is one byte");
 static_assert(payload_size<StatsMsg>() <= kMaxPayload && payload_size<SampleMsg>() <= kMaxPayload);
+static_assert(payload_size<LqgBlockMsg>() <= kMaxPayload, "an LQG block is no longer than the longest frame");
 inline constexpr std::size_t kMaxFrame = kHeaderBytes + kMaxPayload + kCrcBytes;
 
 // --- frames ----------------------------------------------------------------------------------------
