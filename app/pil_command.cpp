@@ -38,34 +38,37 @@ nlohmann::json delta_json(const pil::RunDelta& d) {
 nlohmann::json pil_json(const pil::PilResult& r) {
   const auto& t = r.target_stats;
   const auto& h = r.host_counters;
-  return {{"vs_host_float", delta_json(r.vs_float)},
-          {"vs_host_double", delta_json(r.vs_double)},
-          {"rmse_host_float_deg", r.host_float.metrics.rmse_deg},
-          {"rmse_host_double_deg", r.host_double.metrics.rmse_deg},
-          {"target_met", r.vs_float.delta_rmse_deg <= kTargetDeltaRmseDeg},
-          {"instructions_per_step", {{"mean", r.cost.mean}, {"min", r.cost.min}, {"max", r.cost.max}}},
-          {"target",
-           {{"frames_ok", t.frames_ok},
-            {"bad_crc", t.bad_crc},
-            {"bad_header", t.bad_header},
-            {"skipped_bytes", t.skipped_bytes},
-            {"lost", t.lost},
-            {"replays", t.replays},
-            {"stale", t.stale},
-            {"timeouts", t.timeouts},
-            {"steps", t.steps},
-            {"stack_used_bytes", t.stack_used_bytes},
-            {"stack_bytes", r.hello.stack_bytes}}},
-          {"host",
-           {{"frames_ok", h.decoder.frames_ok},
-            {"bad_crc", h.decoder.bad_crc},
-            {"bad_header", h.decoder.bad_header},
-            {"lost", h.lost},
-            {"replays", h.replays},
-            {"resent", h.resent},
-            {"safe_frames", h.safe_frames}}},
-          {"qemu_exit", r.qemu_exit},
-          {"wall_s", r.pil_wall_s}};
+  return {
+      {"vs_host_float", delta_json(r.vs_float)},
+      {"vs_host_double", delta_json(r.vs_double)},
+      {"rmse_host_float_deg", r.host_float.metrics.rmse_deg},
+      {"rmse_host_double_deg", r.host_double.metrics.rmse_deg},
+      {"target_met", r.vs_float.delta_rmse_deg <= kTargetDeltaRmseDeg},
+      {"instructions_per_step", {{"mean", r.cost.mean}, {"min", r.cost.min}, {"max", r.cost.max}}},
+      {"controller_instructions_per_step",
+       {{"mean", r.controller_cost.mean}, {"min", r.controller_cost.min}, {"max", r.controller_cost.max}}},
+      {"target",
+       {{"frames_ok", t.frames_ok},
+        {"bad_crc", t.bad_crc},
+        {"bad_header", t.bad_header},
+        {"skipped_bytes", t.skipped_bytes},
+        {"lost", t.lost},
+        {"replays", t.replays},
+        {"stale", t.stale},
+        {"timeouts", t.timeouts},
+        {"steps", t.steps},
+        {"stack_used_bytes", t.stack_used_bytes},
+        {"stack_bytes", r.hello.stack_bytes}}},
+      {"host",
+       {{"frames_ok", h.decoder.frames_ok},
+        {"bad_crc", h.decoder.bad_crc},
+        {"bad_header", h.decoder.bad_header},
+        {"lost", h.lost},
+        {"replays", h.replays},
+        {"resent", h.resent},
+        {"safe_frames", h.safe_frames}}},
+      {"qemu_exit", r.qemu_exit},
+      {"wall_s", r.pil_wall_s}};
 }
 
 void print_text(const pil::PilResult& r) {
@@ -88,10 +91,10 @@ void print_text(const pil::PilResult& r) {
               "watchdog timeouts); host got %u (%u bad CRC, %u resent)\n",
               t.frames_ok, t.bad_crc, t.bad_header, t.lost, t.replays, t.stale, t.timeouts,
               h.decoder.frames_ok, h.decoder.bad_crc, h.resent);
-  std::printf("target: %u steps, %.0f instructions per step (min %.0f, max %.0f), stack %u of %u bytes; "
-              "PIL wall time %.1f s\n",
-              t.steps, r.cost.mean, r.cost.min, r.cost.max, t.stack_used_bytes, r.hello.stack_bytes,
-              r.pil_wall_s);
+  std::printf("target: %u steps, %.0f instructions per control step (min %.0f, max %.0f), of which the "
+              "controller %.0f (min %.0f, max %.0f); stack %u of %u bytes; PIL wall time %.1f s\n",
+              t.steps, r.cost.mean, r.cost.min, r.cost.max, r.controller_cost.mean, r.controller_cost.min,
+              r.controller_cost.max, t.stack_used_bytes, r.hello.stack_bytes, r.pil_wall_s);
 }
 
 void print_report(const std::string& image, const sim::Scenario& scenario, const pil::PilOptions& o) {
@@ -114,12 +117,16 @@ void print_report(const std::string& image, const sim::Scenario& scenario, const
                                 : ("LINKED: " + z.heap_symbols.front()).c_str());
   std::printf("\ninstructions per control step (%s, %.0f s, -icount shift=%d):\n", scenario.name.c_str(),
               scenario.run.duration_s, o.qemu.icount_shift);
-  std::printf("| controller | mean | min | max | stack used (bytes) | dRMSE vs host float (deg) |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "whole step: counts to units, e and de, the controller, its duty, the supervisor, PWM, telemetry\n");
+  std::printf("| controller | controller step: mean | min | max | whole step: mean | min | max | stack used "
+              "(bytes) | dRMSE vs host float (deg) |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const char* name : {"amlfc", "fuzzy", "pid", "afsmc", "lqr"}) {
     const auto r = pil::run_pil(scenario, sim::parse_controller(name), o);
-    std::printf("| %s | %.0f | %.0f | %.0f | %u | %.3g |\n", name, r.cost.mean, r.cost.min, r.cost.max,
-                r.target_stats.stack_used_bytes, r.vs_float.delta_rmse_deg);
+    std::printf("| %s | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %u | %.3g |\n", name,
+                r.controller_cost.mean, r.controller_cost.min, r.controller_cost.max, r.cost.mean, r.cost.min,
+                r.cost.max, r.target_stats.stack_used_bytes, r.vs_float.delta_rmse_deg);
     std::fflush(stdout);
   }
 }

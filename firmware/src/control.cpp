@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "amlfc/link/target.hpp"
+#include "board.hpp"
 
 namespace fw {
 namespace {
@@ -35,7 +36,7 @@ amlfc::link::AckResult control_lqg_block(const amlfc::link::LqgBlockMsg& block) 
 }
 bool control_configured() { return g_constructed && g_slot.controller.configured(); }
 void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out, bool late) {
-  controller().step(in, out, late);
+  controller().step(in, out, late, [] { return cycles(); });
 }
 void control_parameter_fault() { controller().parameter_fault(); }
 

@@ -391,6 +391,7 @@ sim::RemoteOutput LinkClient::step(const sim::RemoteInput& in, sim::Sample& row)
          " s");
   last_ = tel;
   cycles_.push_back(tel.step_cycles);
+  controller_cycles_.push_back(tel.controller_cycles);
   for (std::size_t k = 0; k < 5; ++k) {
     row.e_mean[k] = tel.e_mean[k];
     row.e_width[k] = tel.e_width[k];

@@ -144,6 +144,8 @@ public:
   const Counters& counters() const;
   /// The cycle count of every step so far, in the target's counter ticks.
   const std::vector<std::uint32_t>& step_cycles() const { return cycles_; }
+  /// Of each, the ticks of the controller's own step (TelemetryMsg::controller_cycles).
+  const std::vector<std::uint32_t>& controller_cycles() const { return controller_cycles_; }
   const link::TelemetryMsg& last_telemetry() const { return last_; }
 
 private:
@@ -158,6 +160,7 @@ private:
   link::ConfigMsg config_{};
   link::TelemetryMsg last_{};
   std::vector<std::uint32_t> cycles_;
+  std::vector<std::uint32_t> controller_cycles_;
   // Frames decoded but not yet consumed.
   struct Received {
     link::FrameType type;

@@ -200,6 +200,7 @@ PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOpt
   r.target_stats = client.query_stats();
   r.host_counters = client.counters();
   r.cost = step_cost(client.step_cycles(), r.hello, o.qemu.icount_shift);
+  r.controller_cost = step_cost(client.controller_cycles(), r.hello, o.qemu.icount_shift);
   client.stop();
   r.qemu_exit = qemu.finish(5.0);
   const auto t1 = std::chrono::steady_clock::now();

@@ -58,9 +58,10 @@ struct PilResult {
   link::HelloMsg hello;
   link::StatsMsg target_stats; // the target's counters after the run
   LinkClient::Counters host_counters;
-  StepCost cost;         // from the target's cycle counter (meaningful with icount)
-  int qemu_exit = -1;    // QEMU's exit code after the stop frame (0 expected)
-  double pil_wall_s = 0; // wall time of the PIL run: QEMU start to exit, less the host-only runs
+  StepCost cost;            // the whole control step, from the target's cycle counter (with icount)
+  StepCost controller_cost; // of which the controller's own core::step
+  int qemu_exit = -1;       // QEMU's exit code after the stop frame (0 expected)
+  double pil_wall_s = 0;    // wall time of the PIL run: QEMU start to exit, less the host-only runs
 };
 
 /// The three runs of a scenario and their comparison. Throws LinkError.
@@ -73,7 +74,8 @@ sim::RunResult run_on_target(const sim::Scenario& s, sim::ControllerKind kind, c
                              bool record_samples = false);
 
 /// Instructions per step from counter ticks: with -icount shift=N one instruction takes 2^N ns
-/// of virtual time, the counter ticks at hello.cycle_hz; the empty measured region is subtracted.
+/// of virtual time, the counter ticks at hello.cycle_hz; the empty measured region is subtracted
+/// (two counter reads, the same in the whole step's region and the controller's).
 StepCost step_cost(const std::vector<std::uint32_t>& cycles, const link::HelloMsg& hello, int icount_shift);
 
 /// Flash and RAM of the image, from its section headers and the linker script's

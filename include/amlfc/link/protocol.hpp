@@ -151,11 +151,11 @@ struct Sizer {
 
 enum class FrameType : std::uint8_t {
   // host -> target
-  config = 0x01, // controller and parameters; answered by ack
-  sample = 0x02, // one control instant: ADC counts and the outer loop's values; answered by telemetry
-  fault = 0x03,  // inject the parameter fault of the parameter-uncertainty scenario; answered by ack
-  query = 0x04,  // ask for the counters; answered by stats
-  stop = 0x05,   // end the run: the target answers ack, then exits (semihosting) with code 0
+  config = 0x01,    // controller and parameters; answered by ack
+  sample = 0x02,    // one control instant: ADC counts and the outer loop's values; answered by telemetry
+  fault = 0x03,     // inject the parameter fault of the parameter-uncertainty scenario; answered by ack
+  query = 0x04,     // ask for the counters; answered by stats
+  stop = 0x05,      // end the run: the target answers ack, then exits (semihosting) with code 0
   lqg_block = 0x06, // part of the LQG's parameters, sent before the config of an lqr run; answered by ack
   // target -> host
   hello = 0x80,     // sent once at boot
@@ -297,7 +297,8 @@ struct TelemetryMsg {
   float duty_cmd = 0;                    // the duty before Algorithm 2
   float p_e = 0, beta_m = 0, beta_v = 0; // AMLFC's propagation error (deg) and rates
   std::array<float, 5> e_mean{}, e_width{}, de_mean{}, de_width{}; // the fuzzy sets now
-  std::uint32_t step_cycles = 0; // counter ticks the control step took (HelloMsg::cycle_hz)
+  std::uint32_t step_cycles = 0;       // counter ticks the control step took (HelloMsg::cycle_hz)
+  std::uint32_t controller_cycles = 0; // of which the controller's own core::step (0: not measured)
   template <typename S, typename V> static constexpr void visit(S& s, V& v) {
     v(s.sample_seq);
     v(s.pwm_reg);
@@ -318,6 +319,7 @@ struct TelemetryMsg {
     v(s.de_mean);
     v(s.de_width);
     v(s.step_cycles);
+    v(s.controller_cycles);
   }
 };
 

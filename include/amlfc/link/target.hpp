@@ -34,6 +34,11 @@ namespace amlfc::link {
 /// controller's parameters and state exist, in one slot that configure() constructs (1.3 KB in
 /// float, the LQG's; side by side they would not fit the 2 KB budget). The LQG's parameters come
 /// before its config, in lqg_block frames, and are assembled in that slot.
+/// A cycle counter that does not count: the host float twin has none worth reading.
+struct NoClock {
+  constexpr std::uint32_t operator()() const { return 0; }
+};
+
 template <typename T> class TargetController {
 public:
   /// Takes a configuration; on anything but ok nothing changes (the previous one, if any, stays).
@@ -128,7 +133,10 @@ public:
   /// the PWM. Fills every field of `out` but the sequence numbers, the link state and the cycle
   /// count. `late`: the step comes after control instants that did not happen (the link was lost
   /// or samples are missing), which the supervisor takes as a missed deadline.
-  void step(const SampleMsg& in, TelemetryMsg& out, bool late = false) {
+  /// `clock` reads the board's cycle counter; the controller's own step is timed with it
+  /// (TelemetryMsg::controller_cycles), apart from the conversion, the supervisor and the PWM.
+  template <typename Clock = NoClock>
+  void step(const SampleMsg& in, TelemetryMsg& out, bool late = false, Clock clock = {}) {
     if (!configured_) { // motor off; Station never asks, but a step must not run on zeros
       out.status = static_cast<std::uint8_t>(core::Status::bad_parameters);
       out.pwm_reg = 0;
@@ -142,6 +150,7 @@ public:
     const core::FuzzySystem<T, 5, 5>* sys = nullptr; // the sets reported, for the fuzzy controllers
     core::ControlOutput<T> u;
     out.p_e = out.beta_m = out.beta_v = 0;
+    const std::uint32_t c0 = clock();
     switch (id_) {
     case ControllerId::amlfc: {
       core::AmlfcTelemetry<T, 5, 5> tel;
@@ -171,6 +180,7 @@ public:
                                        T(in.v_mps), (e + theta_deg) / deg_per_rad});
       break;
     }
+    out.controller_cycles = clock() - c0;
     // The output-to-duty mapping of each controller: -k_out U for the model-free ones (SPEC
     // section 2), -u_c / supply for AFSMC's volts, LQR's duty as it is. Invalid output: motor off.
     T duty = T(0);
@@ -320,8 +330,8 @@ private:
   Control& control_;
   Board& board_;
   Decoder decoder_;
-  SequenceTracker rx_seq_; // the host's requests after the configuration: samples, faults, queries
-  bool skipped_ = false;   // a gap showed on a request that was not a sample
+  SequenceTracker rx_seq_;            // the host's requests after the configuration: samples, faults, queries
+  bool skipped_ = false;              // a gap showed on a request that was not a sample
   std::uint16_t last_sample_seq_ = 0; // the last sample stepped, for the safe report
   std::uint16_t tx_seq_ = 0;
   TargetState state_ = TargetState::unconfigured;
