@@ -28,9 +28,13 @@ target_compile_options(amlfc_fw PRIVATE
   -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion -Wfloat-conversion -Werror)
 # Own startup (no crt0), newlib's libm for expf, libc only for what GCC may call (memcpy,
 # memset); no heap and no system calls (nothing provides _sbrk or _write).
+# expf and logf go straight to newlib's fdlibm kernels: its wrappers (wf_exp.c, wf_log.c) only
+# test _LIB_VERSION and finitef and set errno, which -fno-math-errno says nobody reads. The
+# kernels return the same values (0 and inf at the under- and overflow thresholds as well), and
+# cost 12 instructions a call less; errno's 96-byte reentrancy struct goes with them.
 target_link_options(amlfc_fw PRIVATE
   -T ${LINKER_SCRIPT} -nostartfiles -nostdlib -Wl,--gc-sections -Wl,-Map=$<TARGET_FILE_DIR:amlfc_fw>/amlfc_fw.map
-  -Wl,--no-warn-rwx-segments)
+  -Wl,--no-warn-rwx-segments -Wl,--defsym=expf=__ieee754_expf -Wl,--defsym=logf=__ieee754_logf)
 target_link_libraries(amlfc_fw PRIVATE -Wl,--start-group m c_nano gcc -Wl,--end-group)
 
 if(AMLFC_ARM_SIZE)
