@@ -179,12 +179,10 @@ inline void step_literal(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE
   commit(p, st, next_e, next_de, finite && pe != T(0), tel);
 }
 
-/// The body of step(), writing a fresh `tel`.
+/// The adaptation of step(), after the inference that `tel` holds; fills the rest of `tel`.
 template <typename T, std::size_t NE, std::size_t NDE>
-inline ControlOutput<T> step_into(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st, T e_deg,
-                                  T de_dps, AmlfcTelemetry<T, NE, NDE>& tel) {
-  tel.repaired = detail::repair(p, st.sys);
-  tel.inf = evaluate(st.sys, e_deg, de_dps, p.paper_literal ? Path::active_cell : p.path);
+inline ControlOutput<T> adapt(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st,
+                              AmlfcTelemetry<T, NE, NDE>& tel) {
   tel.beta_m = st.beta_m;
   tel.beta_v = st.beta_v;
   if (!tel.inf.valid()) return {T(0), tel.inf.status};
@@ -236,9 +234,13 @@ template <typename T, std::size_t NE, std::size_t NDE>
 inline ControlOutput<T> step(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st, T e_deg, T de_dps,
                              AmlfcTelemetry<T, NE, NDE>* out_tel = nullptr) {
   // The telemetry is built in a local and copied out only when asked for: written through a
-  // pointer that may be null, none of its stores could be dropped (docs/PERFORMANCE.md).
-  AmlfcTelemetry<T, NE, NDE> tel;
-  const ControlOutput<T> out = detail::step_into(p, st, e_deg, de_dps, tel);
+  // pointer that may be null, none of its stores could be dropped (docs/PERFORMANCE.md). The
+  // inference is constructed in it, not assigned: no zeroed AmlfcTelemetry, no copy of phi.
+  const bool repaired = detail::repair(p, st.sys);
+  AmlfcTelemetry<T, NE, NDE> tel{
+      .inf = evaluate(st.sys, e_deg, de_dps, p.paper_literal ? Path::active_cell : p.path)};
+  tel.repaired = repaired;
+  const ControlOutput<T> out = detail::adapt(p, st, tel);
   if (out_tel) *out_tel = tel;
   return out;
 }
