@@ -88,13 +88,15 @@ template <typename T> constexpr T min_of(T a, T b) { return b < a ? b : a; }
 /// m += beta_m p_e dU/dm, v += beta_v p_e dU/dv (eq. 12-13) into `next`; false if non-finite.
 template <typename T, std::size_t N>
 inline bool add_step(GaussianBank<T, N>& next, const GaussianBank<T, N>& g, T km, T kv) {
-  bool finite = true;
+  // x - x is 0 for a finite x and NaN for an infinite or NaN one, so the sum of them is 0 exactly
+  // when every new value is finite: two instructions a value where isfinite takes five.
+  T probe = T(0);
   for (std::size_t k = 0; k < N; ++k) {
     next.mean[k] += km * g.mean[k];
     next.width[k] += kv * g.width[k];
-    finite &= std::isfinite(next.mean[k]) & std::isfinite(next.width[k]); // no early exit: no branch
+    probe += (next.mean[k] - next.mean[k]) + (next.width[k] - next.width[k]);
   }
-  return finite;
+  return probe == T(0);
 }
 
 /// Repairs parameters that were broken from outside (the parameter-uncertainty scenario sets a

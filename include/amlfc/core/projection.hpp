@@ -41,12 +41,16 @@ template <typename T> inline bool gap_ok(T a, T b, T gap) {
 /// Whether a bank already satisfies the bounds (and is finite).
 template <typename T, std::size_t N>
 inline bool satisfies(const GaussianBank<T, N>& g, const SetBounds<T>& b) {
-  // Every test without an early exit, so without branches: the answer is almost always yes, and
-  // this runs at the start of every AMLFC step.
-  bool ok = (g.mean[0] >= b.mean_lo) & (g.mean[N - 1] <= b.mean_hi);
-  for (std::size_t k = 0; k < N; ++k) ok &= (g.width[k] >= b.width_min) & (g.width[k] <= b.width_max);
-  for (std::size_t k = 1; k < N; ++k) ok &= detail::gap_ok(g.mean[k - 1], g.mean[k], b.min_gap);
-  return ok;
+  // This runs at the start of every AMLFC step and the answer is almost always yes: a compare
+  // and a branch that is always taken the same way per test. Collecting the tests in a bool
+  // instead costs twice the instructions on the Cortex-M4F (each compare becomes a flag, a
+  // conditional move and an AND), for no gain on the host.
+  if (!(g.mean[0] >= b.mean_lo) || !(g.mean[N - 1] <= b.mean_hi)) return false;
+  for (std::size_t k = 0; k < N; ++k)
+    if (!(g.width[k] >= b.width_min) || !(g.width[k] <= b.width_max)) return false;
+  for (std::size_t k = 1; k < N; ++k)
+    if (!detail::gap_ok(g.mean[k - 1], g.mean[k], b.min_gap)) return false;
+  return true;
 }
 
 /// Replaces each non-finite mean or width by its nominal value.
