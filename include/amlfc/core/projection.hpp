@@ -70,10 +70,14 @@ inline void restore_non_finite(GaussianBank<T, N>& g, const GaussianBank<T, N>& 
 /// Precondition: feasible(b, N).
 template <typename T, std::size_t N> inline bool project(GaussianBank<T, N>& g, const SetBounds<T>& b) {
   bool moved = false;
-  for (std::size_t k = 0; k < N; ++k) {
-    const T w = detail::clamp(g.width[k], b.width_min, b.width_max);
-    moved = moved || w != g.width[k];
-    g.width[k] = w;
+  for (std::size_t k = 0; k < N; ++k) { // tested before stored: the widths are almost always inside
+    if (g.width[k] < b.width_min) {
+      g.width[k] = b.width_min;
+      moved = true;
+    } else if (g.width[k] > b.width_max) {
+      g.width[k] = b.width_max;
+      moved = true;
+    }
   }
   bool ordered = g.mean[0] >= b.mean_lo && g.mean[N - 1] <= b.mean_hi;
   for (std::size_t k = 1; k < N && ordered; ++k)
