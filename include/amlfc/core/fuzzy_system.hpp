@@ -295,19 +295,22 @@ inline Inference<T, NE, NDE> evaluate_unclamped(const FuzzySystem<T, NE, NDE>& s
   inf.col = detail::bracket(s.de, de_dps);
   std::array<T, NE> ae{};
   std::array<T, NDE> ad{};
+  T max_e, max_d;
+  std::size_t r0 = 0, r1 = NE, c0 = 0, c1 = NDE;
   if (path == Path::full_grid) {
-    const T max_e = detail::log_memberships(s.e, e_deg, ae);
-    const T max_d = detail::log_memberships(s.de, de_dps, ad);
-    detail::weighted_average(s, ae, max_e, ad, max_d, 0, NE, 0, NDE, inf);
+    max_e = detail::log_memberships(s.e, e_deg, ae);
+    max_d = detail::log_memberships(s.de, de_dps, ad);
   } else {
     // Algorithm 3 steps 3-4: only the two sets of each input that bracket it.
-    const std::size_t r = inf.row, c = inf.col;
-    for (std::size_t k = r; k < r + 2; ++k) ae[k] = detail::log_membership(s.e, k, e_deg);
-    for (std::size_t k = c; k < c + 2; ++k) ad[k] = detail::log_membership(s.de, k, de_dps);
-    const T max_e = ae[r] > ae[r + 1] ? ae[r] : ae[r + 1];
-    const T max_d = ad[c] > ad[c + 1] ? ad[c] : ad[c + 1];
-    detail::weighted_average(s, ae, max_e, ad, max_d, r, r + 2, c, c + 2, inf);
+    r0 = inf.row, r1 = r0 + 2, c0 = inf.col, c1 = c0 + 2;
+    for (std::size_t k = r0; k < r1; ++k) ae[k] = detail::log_membership(s.e, k, e_deg);
+    for (std::size_t k = c0; k < c1; ++k) ad[k] = detail::log_membership(s.de, k, de_dps);
+    max_e = ae[r0] > ae[r0 + 1] ? ae[r0] : ae[r0 + 1];
+    max_d = ad[c0] > ad[c0 + 1] ? ad[c0] : ad[c0 + 1];
   }
+  // One call for both paths: the image holds one copy of the weighted average (1 KB on the
+  // Cortex-M4F), not one per path.
+  detail::weighted_average(s, ae, max_e, ad, max_d, r0, r1, c0, c1, inf);
   return inf;
 }
 
