@@ -97,7 +97,7 @@ void print_report(const std::string& image, const sim::Scenario& scenario, const
   const pil::ImageSize z = pil::measure_image(image);
   std::printf("image %s\n", image.c_str());
   std::printf("| | flash (bytes) | RAM (bytes) |\n|---|---:|---:|\n");
-  std::printf("| control code (control.cpp + libm) | %llu | %llu |\n",
+  std::printf("| control code (control*.cpp + libm) | %llu | %llu |\n",
               static_cast<unsigned long long>(z.control_flash()),
               static_cast<unsigned long long>(z.control_ram()));
   std::printf("| the rest (startup, board, link, libc, libgcc) | %llu | %llu |\n",

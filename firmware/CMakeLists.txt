@@ -15,8 +15,15 @@ endif()
 set(AMLFC_FW_OPT "-O2" CACHE STRING "Optimisation of the image")
 set(CMAKE_CXX_FLAGS_RELEASE "${AMLFC_FW_OPT}")
 
+# The control code's run-once part (control_setup.cpp: configuration, the parameter checks, the
+# parameter fault) and AFSMC's step, which has no instruction target, for size: measured, 1.2 KB
+# less flash, nothing added to an AMLFC step. The step (control.cpp) keeps AMLFC_FW_OPT.
+set(AMLFC_FW_SETUP_OPT "-Os" CACHE STRING "Optimisation of firmware/src/control_setup.cpp")
+
 set(LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
-add_executable(amlfc_fw src/startup.cpp src/board.cpp src/control.cpp src/main.cpp)
+add_executable(amlfc_fw src/startup.cpp src/board.cpp src/control.cpp src/control_setup.cpp src/main.cpp)
+separate_arguments(AMLFC_FW_SETUP_OPT_LIST UNIX_COMMAND "${AMLFC_FW_SETUP_OPT}")
+set_source_files_properties(src/control_setup.cpp PROPERTIES COMPILE_OPTIONS "${AMLFC_FW_SETUP_OPT_LIST}")
 set_target_properties(amlfc_fw PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${LINKER_SCRIPT})
 target_include_directories(amlfc_fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 # The core's freestanding rules (STYLE.md), and -ffp-contract=off: GCC would otherwise fuse

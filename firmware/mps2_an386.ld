@@ -5,10 +5,11 @@
  * No heap: there is no heap section and no _sbrk, so anything that pulls in malloc fails to link
  * (and a ctest checks the image for malloc, free and _sbrk as well).
  *
- * The control code (firmware/src/control.cpp: the core's controllers, the ADC conversion and
- * the PWM mapping, inlined there, plus the libm functions they call) is gathered between
- * __control_*_start and __control_*_end symbols, so `amlfc pil --report` can tell its flash and
- * RAM from the rest of the image. */
+ * The control code (firmware/src/control.cpp and control_setup.cpp: the core's controllers, the
+ * ADC conversion and the PWM mapping, inlined there, plus the libm functions they call) is
+ * gathered between __control_*_start and __control_*_end symbols, so `amlfc pil --report` can
+ * tell its flash and RAM from the rest of the image. A COMDAT function (a template that both
+ * control files instantiate) is kept from the first file that defines it, control.cpp. */
 
 MEMORY
 {
@@ -28,6 +29,7 @@ SECTIONS
     . = ALIGN(4);
     __control_text_start = .;
     *control.cpp.o*(.text .text.* .rodata .rodata.*)
+    *control_setup.cpp.o*(.text .text.* .rodata .rodata.*)
     *libm.a:*(.text .text.* .rodata .rodata.*)
     . = ALIGN(4);
     __control_text_end = .;
@@ -47,6 +49,7 @@ SECTIONS
     __data_start = .;
     __control_data_start = .;
     *control.cpp.o*(.data .data.*)
+    *control_setup.cpp.o*(.data .data.*)
     *libm.a:*(.data .data.*)
     __control_data_end = .;
     *(.data .data.*)
@@ -60,6 +63,7 @@ SECTIONS
     __bss_start = .;
     __control_bss_start = .;
     *control.cpp.o*(.bss .bss.* COMMON)
+    *control_setup.cpp.o*(.bss .bss.* COMMON)
     *libm.a:*(.bss .bss.* COMMON)
     __control_bss_end = .;
     *(.bss .bss.*)

@@ -1,39 +1,14 @@
-// The controllers of core/ in float behind the link (link::TargetController): the only
-// translation unit that includes them, so its sections are the image's control code.
+// The control step: link::TargetController<float>::step and every core controller's step it
+// inlines or instantiates. Only this translation unit instantiates them, so the copy of the
+// image's hot path is the one compiled here, with the image's optimisation (CMakeLists.txt).
 #include "control.hpp"
 
-#include <memory>
-
-#include "amlfc/link/target.hpp"
+#include "control_slot.hpp"
 
 namespace fw {
-namespace {
-// Constructed at the first configuration, which sets every member anyway. Until then the slot is
-// zero, in .bss: a constinit object would sit in .data, with a 1.5 KB copy of its initial values
-// in flash for nothing.
-union Slot {
-  Slot() {}
-  amlfc::link::TargetController<float> controller;
-};
-Slot g_slot; // static storage: zero, in .bss; the empty constructor writes nothing
-bool g_constructed = false;
 
-amlfc::link::TargetController<float>& controller() {
-  if (!g_constructed) {
-    std::construct_at(&g_slot.controller);
-    g_constructed = true;
-  }
-  return g_slot.controller;
-}
-} // namespace
-
-amlfc::link::AckResult control_configure(const amlfc::link::ConfigMsg& config) {
-  return controller().configure(config);
-}
-bool control_configured() { return g_constructed && g_slot.controller.configured(); }
 void control_step(const amlfc::link::SampleMsg& in, amlfc::link::TelemetryMsg& out) {
-  controller().step(in, out);
+  detail::controller().step(in, out);
 }
-void control_parameter_fault() { controller().parameter_fault(); }
 
 } // namespace fw

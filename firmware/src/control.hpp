@@ -1,6 +1,7 @@
 #pragma once
-/// The control code of the image, kept in one translation unit (control.cpp) so that the linker
-/// script can measure its flash and RAM apart from the board and link code.
+/// The control code of the image, kept in its own translation units (control.cpp, the step;
+/// control_setup.cpp, the rest) so that the linker script can measure its flash and RAM apart
+/// from the board and link code.
 
 #include "amlfc/link/protocol.hpp"
 
