@@ -9,6 +9,17 @@
 #include <cstdint>
 #include <limits>
 
+// Loops over the sets and rules run 5 or 25 times with counts known at compile time. GCC at -O2
+// (the firmware's level, chosen for flash) leaves them rolled; the few hot ones are marked, and a
+// build that wants them unrolled defines AMLFC_UNROLL_LOOPS (the firmware does: measured in
+// docs/PERFORMANCE.md). The host's -O3 unrolls or vectorises them itself, and forcing the
+// unroll there measured slower. Unrolling keeps every operation and its order: same results.
+#if defined(AMLFC_UNROLL_LOOPS)
+#define AMLFC_UNROLL _Pragma("GCC unroll 8")
+#else
+#define AMLFC_UNROLL
+#endif
+
 namespace amlfc::core {
 
 /// Result of an evaluation or a validation. Anything but `ok` means: do not use the output.
@@ -342,6 +353,7 @@ template <typename T, std::size_t NE, std::size_t NDE> struct Gradient {
 private:
   template <std::size_t N> static T dot(const std::array<T, N>& a, const std::array<T, N>& b) {
     T acc = T(0);
+    AMLFC_UNROLL
     for (std::size_t k = 0; k < N; ++k) acc += a[k] * b[k];
     return acc;
   }
@@ -354,13 +366,16 @@ inline Gradient<T, NE, NDE> gradient(const FuzzySystem<T, NE, NDE>& s, const Inf
   Gradient<T, NE, NDE> g{};
   std::array<T, NE> r_e{};
   std::array<T, NDE> r_d{};
-  for (std::size_t i = 0; i < NE; ++i)
+  for (std::size_t i = 0; i < NE; ++i) {
+    AMLFC_UNROLL
     for (std::size_t j = 0; j < NDE; ++j) {
       const T t = inf.phi[i][j] * (s.out[i][j] - inf.u);
       r_e[i] += t;
       r_d[j] += t;
     }
+  }
   auto fill = [](const auto& bank, T x, const auto& r, auto& out) {
+    AMLFC_UNROLL
     for (std::size_t k = 0; k < bank.mean.size(); ++k) {
       const T inv_v = T(1) / bank.width[k]; // one division per set, not two
       const T q = (x - bank.mean[k]) * inv_v;
