@@ -10,8 +10,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O2, measured (docs/PERFORMANCE.md): control code 14.7 KB and 3589 instructions per AMLFC step;
-# -O3 or -O2 -fpeel-loops reach about 2760 instructions but 23-39 KB, -Os 11.6 KB and 4307.
+# -O2, measured (docs/PERFORMANCE.md, with the setup file at -Os and AMLFC_UNROLL_LOOPS below):
+# control code 13.5 KB and 2907 instructions per AMLFC step. -O3 or -O2 -fpeel-loops unroll every
+# loop for 10-25 KB more; -Os alone was 11.9 KB and 4319 instructions.
 set(AMLFC_FW_OPT "-O2" CACHE STRING "Optimisation of the image")
 set(CMAKE_CXX_FLAGS_RELEASE "${AMLFC_FW_OPT}")
 
