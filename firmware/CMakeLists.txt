@@ -10,15 +10,27 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O2, measured (docs/PERFORMANCE.md): control code 14.7 KB and 3589 instructions per AMLFC step;
-# -O3 or -O2 -fpeel-loops reach about 2760 instructions but 23-39 KB, -Os 11.6 KB and 4307.
+# -O2, measured (docs/PERFORMANCE.md, with the setup file at -Os and AMLFC_UNROLL_LOOPS below):
+# control code 13.5 KB and 2907 instructions per AMLFC step. -O3 or -O2 -fpeel-loops unroll every
+# loop for 10-25 KB more; -Os alone was 11.9 KB and 4319 instructions.
 set(AMLFC_FW_OPT "-O2" CACHE STRING "Optimisation of the image")
 set(CMAKE_CXX_FLAGS_RELEASE "${AMLFC_FW_OPT}")
 
+# The control code's run-once part (control_setup.cpp: configuration, the parameter checks, the
+# parameter fault) and AFSMC's step, which has no instruction target, for size: measured, 1.2 KB
+# less flash, nothing added to an AMLFC step. The step (control.cpp) keeps AMLFC_FW_OPT.
+set(AMLFC_FW_SETUP_OPT "-Os" CACHE STRING "Optimisation of firmware/src/control_setup.cpp")
+
 set(LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
-add_executable(amlfc_fw src/startup.cpp src/board.cpp src/control.cpp src/main.cpp)
+add_executable(amlfc_fw src/startup.cpp src/board.cpp src/control.cpp src/control_setup.cpp src/main.cpp)
+separate_arguments(AMLFC_FW_SETUP_OPT_LIST UNIX_COMMAND "${AMLFC_FW_SETUP_OPT}")
+set_source_files_properties(src/control_setup.cpp PROPERTIES COMPILE_OPTIONS "${AMLFC_FW_SETUP_OPT_LIST}")
 set_target_properties(amlfc_fw PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${LINKER_SCRIPT})
 target_include_directories(amlfc_fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+# AMLFC_UNROLL_LOOPS: the core's few marked hot loops of 5 (fuzzy_system.hpp) unrolled, which
+# -O2 does not do; measured, the AMLFC step is 310 instructions shorter for 436 bytes, where
+# -fpeel-loops unrolls every loop for 10 KB.
+target_compile_definitions(amlfc_fw PRIVATE AMLFC_UNROLL_LOOPS)
 # The core's freestanding rules (STYLE.md), and -ffp-contract=off: GCC would otherwise fuse
 # a*b+c into the FPU's VFMA, which rounds once where the host (x86-64 without FMA) rounds twice,
 # and the float results of target and host would part for no reason but that.
@@ -28,9 +40,13 @@ target_compile_options(amlfc_fw PRIVATE
   -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion -Wfloat-conversion -Werror)
 # Own startup (no crt0), newlib's libm for expf, libc only for what GCC may call (memcpy,
 # memset); no heap and no system calls (nothing provides _sbrk or _write).
+# expf and logf go straight to newlib's fdlibm kernels: its wrappers (wf_exp.c, wf_log.c) only
+# test _LIB_VERSION and finitef and set errno, which -fno-math-errno says nobody reads. The
+# kernels return the same values (0 and inf at the under- and overflow thresholds as well), and
+# cost 12 instructions a call less; errno's 96-byte reentrancy struct goes with them.
 target_link_options(amlfc_fw PRIVATE
   -T ${LINKER_SCRIPT} -nostartfiles -nostdlib -Wl,--gc-sections -Wl,-Map=$<TARGET_FILE_DIR:amlfc_fw>/amlfc_fw.map
-  -Wl,--no-warn-rwx-segments)
+  -Wl,--no-warn-rwx-segments -Wl,--defsym=expf=__ieee754_expf -Wl,--defsym=logf=__ieee754_logf)
 target_link_libraries(amlfc_fw PRIVATE -Wl,--start-group m c_nano gcc -Wl,--end-group)
 
 if(AMLFC_ARM_SIZE)

@@ -9,6 +9,17 @@
 #include <cstdint>
 #include <limits>
 
+// Loops over the sets and rules run 5 or 25 times with counts known at compile time. GCC at -O2
+// (the firmware's level, chosen for flash) leaves them rolled; the few hot ones are marked, and a
+// build that wants them unrolled defines AMLFC_UNROLL_LOOPS (the firmware does: measured in
+// docs/PERFORMANCE.md). The host's -O3 unrolls or vectorises them itself, and forcing the
+// unroll there measured slower. Unrolling keeps every operation and its order: same results.
+#if defined(AMLFC_UNROLL_LOOPS)
+#define AMLFC_UNROLL _Pragma("GCC unroll 8")
+#else
+#define AMLFC_UNROLL
+#endif
+
 namespace amlfc::core {
 
 /// Result of an evaluation or a validation. Anything but `ok` means: do not use the output.
@@ -230,6 +241,38 @@ inline Status validate(const FuzzySystem<T, NE, NDE>& s) {
   return Status::ok;
 }
 
+namespace detail {
+/// disable_degenerate_sets for one bank: which sets were dead; they get width 1 and a mean between
+/// their live neighbours. One function for both banks (of the same size: one copy in flash).
+template <typename T, std::size_t N> inline std::array<bool, N> revive_dead_sets(GaussianBank<T, N>& bank) {
+  std::array<bool, N> dead{};
+  for (std::size_t k = 0; k < N; ++k)
+    dead[k] = !std::isfinite(bank.mean[k]) || !std::isfinite(bank.width[k]) || !(bank.width[k] > T(0));
+  for (std::size_t k = 0; k < N; ++k)
+    if (dead[k]) bank.width[k] = T(1);
+  // Re-place dead means between live neighbours, after every live one is known.
+  for (std::size_t k = 0; k < N; ++k) {
+    if (!dead[k]) continue;
+    std::size_t lo = k, hi = k;
+    while (lo > 0 && dead[lo]) --lo;
+    while (hi + 1 < N && dead[hi]) ++hi;
+    const bool has_lo = !dead[lo] && lo < k, has_hi = !dead[hi] && hi > k;
+    const T a = has_lo ? bank.mean[lo] : (has_hi ? bank.mean[hi] - T(1) : T(0));
+    const T b = has_hi ? bank.mean[hi] : a + T(1);
+    // Evenly inside (a, b) by position, or just outside a live end so the clamp keeps its range.
+    const T frac = T(k - lo) / T(hi - lo + (has_hi ? 0 : 1));
+    const T eps = T(1e-6) * (T(1) + (b < T(0) ? -b : b));
+    if (!has_lo)
+      bank.mean[k] = b - eps * T(hi - k);
+    else if (!has_hi)
+      bank.mean[k] = a + eps * T(k - lo);
+    else
+      bank.mean[k] = a + (b - a) * frac;
+  }
+  return dead;
+}
+} // namespace detail
+
 /// Makes a system broken from outside usable again without adapting it (the fixed controller
 /// under the parameter-uncertainty fault): a set with a width <= 0 or a non-finite mean or width
 /// is the limit of a Gaussian that never fires, so its rules get weight 0 and its mean is moved
@@ -238,44 +281,15 @@ inline Status validate(const FuzzySystem<T, NE, NDE>& s) {
 /// an input is broken.
 template <typename T, std::size_t NE, std::size_t NDE>
 inline bool disable_degenerate_sets(FuzzySystem<T, NE, NDE>& s) {
+  const std::array<bool, NE> dead_e = detail::revive_dead_sets(s.e);
+  const std::array<bool, NDE> dead_de = detail::revive_dead_sets(s.de);
   bool changed = false;
-  auto fix = [&](auto& bank, auto&& zero_rules) {
-    constexpr std::size_t n = sizeof(bank.mean) / sizeof(bank.mean[0]);
-    std::array<bool, n> dead{};
-    for (std::size_t k = 0; k < n; ++k)
-      dead[k] = !std::isfinite(bank.mean[k]) || !std::isfinite(bank.width[k]) || !(bank.width[k] > T(0));
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!dead[k]) continue;
-      changed = true;
-      zero_rules(k);
-      bank.width[k] = T(1);
-    }
-    // Re-place dead means between live neighbours, after every live one is known.
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!dead[k]) continue;
-      std::size_t lo = k, hi = k;
-      while (lo > 0 && dead[lo]) --lo;
-      while (hi + 1 < n && dead[hi]) ++hi;
-      const bool has_lo = !dead[lo] && lo < k, has_hi = !dead[hi] && hi > k;
-      const T a = has_lo ? bank.mean[lo] : (has_hi ? bank.mean[hi] - T(1) : T(0));
-      const T b = has_hi ? bank.mean[hi] : a + T(1);
-      // Evenly inside (a, b) by position, or just outside a live end so the clamp keeps its range.
-      const T frac = T(k - lo) / T(hi - lo + (has_hi ? 0 : 1));
-      const T eps = T(1e-6) * (T(1) + (b < T(0) ? -b : b));
-      if (!has_lo)
-        bank.mean[k] = b - eps * T(hi - k);
-      else if (!has_hi)
-        bank.mean[k] = a + eps * T(k - lo);
-      else
-        bank.mean[k] = a + (b - a) * frac;
-    }
-  };
-  fix(s.e, [&](std::size_t i) {
-    for (std::size_t j = 0; j < NDE; ++j) s.weight[i][j] = T(0);
-  });
-  fix(s.de, [&](std::size_t j) {
-    for (std::size_t i = 0; i < NE; ++i) s.weight[i][j] = T(0);
-  });
+  for (std::size_t i = 0; i < NE; ++i)
+    for (std::size_t j = 0; j < NDE; ++j)
+      if (dead_e[i] || dead_de[j]) {
+        s.weight[i][j] = T(0); // a rule on a dead set never fires
+        changed = true;
+      }
   return changed;
 }
 
@@ -295,19 +309,22 @@ inline Inference<T, NE, NDE> evaluate_unclamped(const FuzzySystem<T, NE, NDE>& s
   inf.col = detail::bracket(s.de, de_dps);
   std::array<T, NE> ae{};
   std::array<T, NDE> ad{};
+  T max_e, max_d;
+  std::size_t r0 = 0, r1 = NE, c0 = 0, c1 = NDE;
   if (path == Path::full_grid) {
-    const T max_e = detail::log_memberships(s.e, e_deg, ae);
-    const T max_d = detail::log_memberships(s.de, de_dps, ad);
-    detail::weighted_average(s, ae, max_e, ad, max_d, 0, NE, 0, NDE, inf);
+    max_e = detail::log_memberships(s.e, e_deg, ae);
+    max_d = detail::log_memberships(s.de, de_dps, ad);
   } else {
     // Algorithm 3 steps 3-4: only the two sets of each input that bracket it.
-    const std::size_t r = inf.row, c = inf.col;
-    for (std::size_t k = r; k < r + 2; ++k) ae[k] = detail::log_membership(s.e, k, e_deg);
-    for (std::size_t k = c; k < c + 2; ++k) ad[k] = detail::log_membership(s.de, k, de_dps);
-    const T max_e = ae[r] > ae[r + 1] ? ae[r] : ae[r + 1];
-    const T max_d = ad[c] > ad[c + 1] ? ad[c] : ad[c + 1];
-    detail::weighted_average(s, ae, max_e, ad, max_d, r, r + 2, c, c + 2, inf);
+    r0 = inf.row, r1 = r0 + 2, c0 = inf.col, c1 = c0 + 2;
+    for (std::size_t k = r0; k < r1; ++k) ae[k] = detail::log_membership(s.e, k, e_deg);
+    for (std::size_t k = c0; k < c1; ++k) ad[k] = detail::log_membership(s.de, k, de_dps);
+    max_e = ae[r0] > ae[r0 + 1] ? ae[r0] : ae[r0 + 1];
+    max_d = ad[c0] > ad[c0 + 1] ? ad[c0] : ad[c0 + 1];
   }
+  // One call for both paths: the image holds one copy of the weighted average (1 KB on the
+  // Cortex-M4F), not one per path.
+  detail::weighted_average(s, ae, max_e, ad, max_d, r0, r1, c0, c1, inf);
   return inf;
 }
 
@@ -339,6 +356,7 @@ template <typename T, std::size_t NE, std::size_t NDE> struct Gradient {
 private:
   template <std::size_t N> static T dot(const std::array<T, N>& a, const std::array<T, N>& b) {
     T acc = T(0);
+    AMLFC_UNROLL
     for (std::size_t k = 0; k < N; ++k) acc += a[k] * b[k];
     return acc;
   }
@@ -351,13 +369,16 @@ inline Gradient<T, NE, NDE> gradient(const FuzzySystem<T, NE, NDE>& s, const Inf
   Gradient<T, NE, NDE> g{};
   std::array<T, NE> r_e{};
   std::array<T, NDE> r_d{};
-  for (std::size_t i = 0; i < NE; ++i)
+  for (std::size_t i = 0; i < NE; ++i) {
+    AMLFC_UNROLL
     for (std::size_t j = 0; j < NDE; ++j) {
       const T t = inf.phi[i][j] * (s.out[i][j] - inf.u);
       r_e[i] += t;
       r_d[j] += t;
     }
+  }
   auto fill = [](const auto& bank, T x, const auto& r, auto& out) {
+    AMLFC_UNROLL
     for (std::size_t k = 0; k < bank.mean.size(); ++k) {
       const T inv_v = T(1) / bank.width[k]; // one division per set, not two
       const T q = (x - bank.mean[k]) * inv_v;
