@@ -37,4 +37,5 @@ amlfc::core::step<float, 5, 5>(const amlfc::core::AfsmcParams<float, 5, 5>&,
                                float, amlfc::core::AfsmcTelemetry<float, 5, 5>*);
 extern template amlfc::core::SupervisorOutput<float>
 amlfc::core::step<float>(const amlfc::core::SupervisorParams<float>&, amlfc::core::SupervisorState<float>&,
-                         const amlfc::core::SupervisorInput<float>&, amlfc::core::SupervisorTelemetry<float>*);
+                         const amlfc::core::SupervisorInput<float>&,
+                         amlfc::core::SupervisorTelemetry<float>*);

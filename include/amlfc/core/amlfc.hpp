@@ -67,9 +67,19 @@ template <typename T, std::size_t NE, std::size_t NDE> struct AmlfcTelemetry {
   bool repaired = false;         // the parameters were invalid on entry (injected fault)
 };
 
+/// A build may leave Algorithms 4-5 as printed out (paper_literal, a reproduction of the paper's
+/// text, not a mode to ride on): the firmware defines AMLFC_WITHOUT_PAPER_LITERAL for its 16 KB
+/// flash budget. Such parameters are then invalid, so they are refused where they are checked.
+#if defined(AMLFC_WITHOUT_PAPER_LITERAL)
+inline constexpr bool kHasPaperLiteral = false;
+#else
+inline constexpr bool kHasPaperLiteral = true;
+#endif
+
 /// Checks the parameters once (host: at load; target: at init). Returns false if unusable.
 template <typename T, std::size_t NE, std::size_t NDE>
 inline bool valid_params(const AmlfcParams<T, NE, NDE>& p) {
+  if (p.paper_literal && !kHasPaperLiteral) return false;
   auto in_open = [](T x, T lo, T hi) { return std::isfinite(x) && x > lo && x < hi; };
   // eta / 2 multiplies eq. 14's bound, +inf at p_e = 0: a half that underflows to 0 would give NaN.
   if (!(p.eta_m * T(0.5) > T(0)) || !(p.eta_v * T(0.5) > T(0))) return false;
@@ -191,9 +201,11 @@ inline ControlOutput<T> adapt(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE
   const ControlOutput<T> out{tel.inf.u, Status::ok};
   // The adaptation sees the clamped inputs: they are what U was computed from.
   const T e = tel.inf.e_in, de = tel.inf.de_in;
-  if (p.paper_literal) {
-    detail::step_literal(p, st, e, de, tel);
-    return out;
+  if constexpr (kHasPaperLiteral) {
+    if (p.paper_literal) {
+      detail::step_literal(p, st, e, de, tel);
+      return out;
+    }
   }
   const auto g = gradient(st.sys, tel.inf);
   const T pe = e + p.tau_p_s * de; // eq. 9
