@@ -31,9 +31,9 @@ target_include_directories(amlfc_fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../inclu
 # -O2 does not do; measured, the AMLFC step is 310 instructions shorter for 436 bytes, where
 # -fpeel-loops unrolls every loop for 10 KB.
 target_compile_definitions(amlfc_fw PRIVATE AMLFC_UNROLL_LOOPS)
-# AMLFC_WITHOUT_PAPER_LITERAL: Algorithms 4-5 as printed (the paper_literal mode, which reaches
-# the bounds within 8 steps; docs/CONTROLLER.md) stay on the host: 1 KB of flash. A config that
-# asks for it is refused (bad_config).
+# AMLFC_WITHOUT_PAPER_LITERAL: Algorithms 4-5 as printed (the paper_literal mode, a reproduction
+# of the paper's text; docs/CONTROLLER.md) stay on the host: 1 KB of flash. A config that asks
+# for it is refused (bad_config).
 target_compile_definitions(amlfc_fw PRIVATE AMLFC_WITHOUT_PAPER_LITERAL)
 # The core's freestanding rules (STYLE.md), and -ffp-contract=off: GCC would otherwise fuse
 # a*b+c into the FPU's VFMA, which rounds once where the host (x86-64 without FMA) rounds twice,
