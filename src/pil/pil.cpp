@@ -156,6 +156,17 @@ StepCost step_cost(const std::vector<std::uint32_t>& cycles, const link::HelloMs
   return c;
 }
 
+namespace {
+/// What the firmware image leaves out, said before QEMU starts (the target would only answer
+/// bad_config).
+void check_firmware_runs(const sim::Scenario& s, sim::ControllerKind kind) {
+  if (s.amlfc.paper_literal && (kind == sim::ControllerKind::amlfc || kind == sim::ControllerKind::fuzzy))
+    throw LinkError("controller.paper_literal = true: the firmware is built without the paper-literal "
+                    "mode (AMLFC_WITHOUT_PAPER_LITERAL, docs/PERFORMANCE.md); run it on the host with "
+                    "`amlfc run`");
+}
+} // namespace
+
 sim::RunResult run_on_target(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o, bool qemu,
                              bool record_samples) {
   const TargetSetup setup = make_setup(s, kind);
@@ -166,6 +177,7 @@ sim::RunResult run_on_target(const sim::Scenario& s, sim::ControllerKind kind, c
     send_setup(client, setup);
     return sim::run(s, kind, record_samples, &client);
   }
+  check_firmware_runs(s, kind);
   QemuTarget target(o.qemu);
   LinkClient client(target, o.link);
   client.wait_hello();
@@ -181,6 +193,7 @@ PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOpt
   // QEMU first: a missing QEMU or image is reported before any work, and it boots while the
   // host-only runs are computed.
   const auto t0 = std::chrono::steady_clock::now();
+  check_firmware_runs(s, kind);
   QemuTarget qemu(o.qemu);
   const auto h0 = std::chrono::steady_clock::now();
   const TargetSetup setup = make_setup(s, kind); // the float twin and the target get the same
