@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+namespace amlfc::pil {
+struct PilOptions;
+}
+
 namespace amlfc::app {
 
 /// "a,b,,c" -> {"a", "b", "c"}: the comma-separated lists of --scenarios, --controllers.
@@ -26,6 +30,9 @@ inline std::vector<std::string> split_list(const std::string& list) {
 
 /// The firmware image `amlfc pil` and `amlfc faults --pil` run: $AMLFC_FIRMWARE, else the build's.
 std::string default_firmware_image();
+/// --image, --qemu and --timeout of the commands that run the firmware, bound to `o` (the image
+/// defaulting to default_firmware_image()); `when` prefixes their help ("With --pil: ").
+void add_target_options(CLI::App* cmd, pil::PilOptions& o, const std::string& when = "");
 
 void add_fis_commands(CLI::App& root);
 void add_demo_command(CLI::App& root);

@@ -16,8 +16,7 @@ void add_faults_command(CLI::App& root) {
     std::string controller = "amlfc";
     std::vector<std::string> files;
     bool json = false, pil = false;
-    std::string image = default_firmware_image(), qemu = "qemu-system-arm";
-    double timeout_s = 2;
+    pil::PilOptions target;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand(
@@ -37,26 +36,13 @@ void add_faults_command(CLI::App& root) {
                 "Print {\"controller\": ..., \"faults\": [{...}, ...]} instead of the table");
   cmd->add_flag("--pil", o->pil,
                 "Run the controller and the supervisor on the firmware in QEMU (processor-in-the-loop)");
-  cmd->add_option("--image", o->image,
-                  "With --pil: the firmware ELF (default: the build's, or $AMLFC_FIRMWARE)")
-      ->type_name("FILE")
-      ->capture_default_str();
-  cmd->add_option("--qemu", o->qemu, "With --pil: qemu-system-arm to run")
-      ->type_name("PROGRAM")
-      ->capture_default_str();
-  cmd->add_option("--timeout", o->timeout_s, "With --pil: seconds to wait for each answer of the target [s]")
-      ->check(CLI::Range(0.05, 60.0))
-      ->capture_default_str();
+  add_target_options(cmd, o->target, "With --pil: ");
   cmd->callback([o] {
     const auto kind = sim::parse_controller(o->controller);
     sim::FaultRunner runner;
     if (o->pil) {
-      pil::PilOptions opts;
-      opts.qemu.qemu = o->qemu;
-      opts.qemu.image = o->image;
-      opts.link.reply_timeout_s = o->timeout_s;
-      runner = [opts](const sim::Scenario& s, sim::ControllerKind k) {
-        return pil::run_on_target(s, k, opts, true);
+      runner = [o](const sim::Scenario& s, sim::ControllerKind k) {
+        return pil::run_on_target(s, k, o->target, true);
       };
     }
     const auto rows = sim::run_faults(o->files.empty() ? sim::list_faults() : o->files, kind, runner);

@@ -1,5 +1,6 @@
 // amlfc pil: the scenario's plant on the host against the firmware in QEMU (processor-in-the-loop),
 // compared with the same target code run on the host in float; --report: what the image costs.
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -23,6 +24,25 @@ namespace amlfc::app {
 std::string default_firmware_image() {
   if (const char* env = std::getenv("AMLFC_FIRMWARE"); env && *env) return env;
   return AMLFC_FIRMWARE_IMAGE;
+}
+
+void add_target_options(CLI::App* cmd, pil::PilOptions& o, const std::string& when) {
+  auto help = [&when](std::string text) { // "With --pil: the ..." or "The ..."
+    if (when.empty()) text[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(text[0])));
+    return when + text;
+  };
+  o.qemu.image = default_firmware_image();
+  cmd->add_option("--image", o.qemu.image,
+                  help("the firmware ELF (default: the build's, or $AMLFC_FIRMWARE)"))
+      ->type_name("FILE")
+      ->capture_default_str();
+  cmd->add_option("--qemu", o.qemu.qemu, help("the qemu-system-arm program to run"))
+      ->type_name("PROGRAM")
+      ->capture_default_str();
+  cmd->add_option("--timeout", o.link.reply_timeout_s,
+                  help("seconds to wait for each answer of the target [s]"))
+      ->check(CLI::Range(0.05, 60.0))
+      ->capture_default_str();
 }
 
 namespace {
@@ -135,11 +155,10 @@ void print_report(const std::string& image, const sim::Scenario& scenario, const
 
 void add_pil_command(CLI::App& root) {
   struct Opts {
-    std::string scenario = "balance", controller = "amlfc", out, image = default_firmware_image(),
-                qemu = "qemu-system-arm";
+    std::string scenario = "balance", controller = "amlfc", out;
     std::vector<std::string> sets;
     bool json = false, report = false;
-    double timeout_s = 2;
+    pil::PilOptions target;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand(
@@ -162,26 +181,16 @@ void add_pil_command(CLI::App& root) {
       "--report", o->report,
       "Print what the image costs: flash and RAM (control code and the rest), heap, and instructions\n"
       "and stack per control step of every controller on the scenario");
-  cmd->add_option("--image", o->image, "The firmware ELF (default: the build's, or $AMLFC_FIRMWARE)")
-      ->type_name("FILE")
-      ->capture_default_str();
-  cmd->add_option("--qemu", o->qemu, "qemu-system-arm to run")->type_name("PROGRAM")->capture_default_str();
-  cmd->add_option("--timeout", o->timeout_s, "Seconds to wait for each answer of the target [s]")
-      ->check(CLI::Range(0.05, 60.0))
-      ->capture_default_str();
+  add_target_options(cmd, o->target);
   cmd->callback([o] {
     const auto kind = sim::parse_controller(o->controller);
     auto scenario = sim::load_scenario(o->scenario);
     for (const auto& s : o->sets) sim::apply_override(scenario, s);
-    pil::PilOptions opts;
-    opts.qemu.qemu = o->qemu;
-    opts.qemu.image = o->image;
-    opts.link.reply_timeout_s = o->timeout_s;
     if (o->report) {
-      print_report(o->image, scenario, opts);
+      print_report(o->target.qemu.image, scenario, o->target);
       return;
     }
-    const pil::PilResult r = pil::run_pil(scenario, kind, opts);
+    const pil::PilResult r = pil::run_pil(scenario, kind, o->target);
     if (!o->out.empty()) io::write_atomic(o->out, sim::to_csv(r.pil));
     if (o->json) {
       auto j = nlohmann::json::parse(sim::to_json(r.pil));

@@ -165,18 +165,22 @@ void check_firmware_runs(const sim::Scenario& s, sim::ControllerKind kind) {
                     "mode (AMLFC_WITHOUT_PAPER_LITERAL, docs/PERFORMANCE.md); run it on the host with "
                     "`amlfc run`");
 }
+
+/// The scenario with the target's code in this process (LocalTarget): the host float twin.
+sim::RunResult run_local(const sim::Scenario& s, sim::ControllerKind kind, const TargetSetup& setup,
+                         const LinkClient::Options& link, bool record_samples) {
+  LocalTarget local;
+  LinkClient client(local, link);
+  client.wait_hello();
+  send_setup(client, setup);
+  return sim::run(s, kind, record_samples, &client);
+}
 } // namespace
 
 sim::RunResult run_on_target(const sim::Scenario& s, sim::ControllerKind kind, const PilOptions& o, bool qemu,
                              bool record_samples) {
   const TargetSetup setup = make_setup(s, kind);
-  if (!qemu) {
-    LocalTarget local;
-    LinkClient client(local, o.link);
-    client.wait_hello();
-    send_setup(client, setup);
-    return sim::run(s, kind, record_samples, &client);
-  }
+  if (!qemu) return run_local(s, kind, setup, o.link, record_samples);
   check_firmware_runs(s, kind);
   QemuTarget target(o.qemu);
   LinkClient client(target, o.link);
@@ -198,13 +202,7 @@ PilResult run_pil(const sim::Scenario& s, sim::ControllerKind kind, const PilOpt
   const auto h0 = std::chrono::steady_clock::now();
   const TargetSetup setup = make_setup(s, kind); // the float twin and the target get the same
   r.host_double = sim::run(s, kind, true);
-  {
-    LocalTarget local;
-    LinkClient client(local, o.link);
-    client.wait_hello();
-    send_setup(client, setup);
-    r.host_float = sim::run(s, kind, true, &client);
-  }
+  r.host_float = run_local(s, kind, setup, o.link, true);
   const auto h1 = std::chrono::steady_clock::now();
   LinkClient client(qemu, o.link);
   r.hello = client.wait_hello();

@@ -94,9 +94,6 @@ struct Writer {
   template <typename T, std::size_t N> constexpr void operator()(const std::array<T, N>& a) {
     for (const T& v : a) (*this)(v);
   }
-  constexpr void operator()(const core::SupervisorParams<float>& params) {
-    core::for_each_param(params, params, [this](const auto& x, const auto&) { (*this)(x); });
-  }
 };
 
 /// Reads fields little-endian; `ok` turns false when the bytes run out.
@@ -127,9 +124,6 @@ struct Reader {
   template <typename T, std::size_t N> constexpr void operator()(std::array<T, N>& a) {
     for (T& v : a) (*this)(v);
   }
-  constexpr void operator()(core::SupervisorParams<float>& params) {
-    core::for_each_param(params, params, [this](auto& x, auto&) { (*this)(x); });
-  }
 };
 
 /// Counts the bytes a message takes.
@@ -141,9 +135,6 @@ struct Sizer {
   constexpr void operator()(const float&) { n += 4; }
   template <typename T, std::size_t N> constexpr void operator()(const std::array<T, N>& a) {
     for (const T& v : a) (*this)(v);
-  }
-  constexpr void operator()(const core::SupervisorParams<float>& params) {
-    core::for_each_param(params, params, [this](const auto& x, const auto&) { (*this)(x); });
   }
 };
 
@@ -253,7 +244,7 @@ struct ConfigMsg {
     v(s.kd);
     v(s.u_max);
     v(s.i_limit);
-    v(s.supervisor);
+    core::for_each_param(s.supervisor, s.supervisor, [&v](auto& x, auto&) { v(x); });
   }
 };
 
