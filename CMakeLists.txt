@@ -55,6 +55,7 @@ amlfc_add_library(sim PUBLIC amlfc::design amlfc::io
 # NAME`, `amlfc faults` and `pid-tuned` need no file at run time.
 amlfc_embed_toml(amlfc_sim scenarios scenarios)
 amlfc_embed_toml(amlfc_sim faults scenarios/faults)
+amlfc_embed_toml(amlfc_sim ride scenarios/ride)
 amlfc_embed_toml(amlfc_sim tuning tuning)
 amlfc_add_library(tune PUBLIC amlfc::sim) # Nelder-Mead over the baselines' gains
 amlfc_add_library(pil PUBLIC amlfc::sim) # the host side of the serial link to the target

@@ -14,6 +14,8 @@ struct BuiltinScenario {
 std::span<const BuiltinScenario> builtin_scenarios();
 /// scenarios/faults/*.toml: the fault-injection cases of `amlfc faults`, loadable as faults/NAME.
 std::span<const BuiltinScenario> builtin_faults();
+/// scenarios/ride/*.toml: riding at speed (docs/RIDING.md), loadable as ride/NAME.
+std::span<const BuiltinScenario> builtin_ride();
 /// tuning/*.toml: scenario overlays made by `amlfc tune`, e.g. pid_tuned ([pid] gains).
 std::span<const BuiltinScenario> builtin_tuning();
 

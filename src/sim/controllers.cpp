@@ -15,12 +15,14 @@ using core::ControllerId;
 
 constexpr ControllerInfo kControllers[] = {
     {ControllerKind::amlfc, "amlfc", "the adaptive fuzzy controller", ControllerId::amlfc},
-    {ControllerKind::fuzzy, "fuzzy", "the fixed fuzzy controller (AMLFC's initial sets)", ControllerId::fuzzy},
+    {ControllerKind::fuzzy, "fuzzy", "the fixed fuzzy controller (AMLFC's initial sets)",
+     ControllerId::fuzzy},
     {ControllerKind::pid, "pid", "PID with the paper's gains", ControllerId::pid},
     {ControllerKind::afsmc, "afsmc", "adaptive fuzzy sliding mode", ControllerId::afsmc},
-    {ControllerKind::lqg, "lqg", "an LQR gain on a Kalman estimate, designed on the nominal vehicle (alias lqr)",
-     ControllerId::lqg},
-    {ControllerKind::pid_tuned, "pid-tuned", "PID with the gains of tuning/pid_tuned.toml", ControllerId::pid},
+    {ControllerKind::lqg, "lqg",
+     "an LQR gain on a Kalman estimate, designed on the nominal vehicle (alias lqr)", ControllerId::lqg},
+    {ControllerKind::pid_tuned, "pid-tuned", "PID with the gains of tuning/pid_tuned.toml",
+     ControllerId::pid},
 };
 
 /// What an LQG design depends on: the board's sensors (every field of their table), outer loop
@@ -28,7 +30,8 @@ constexpr ControllerInfo kControllers[] = {
 std::vector<double> design_key(const design::LqgSetup& d) {
   std::vector<double> key;
   for (const auto& f : sensor_fields()) key.push_back(d.sensors.*f.member);
-  for (double v : {d.k_y_deg_per_m, d.k_v_deg_per_mps, d.ref_filter_s, d.ts_s, d.plant_dt_s}) key.push_back(v);
+  for (double v : {d.k_y_deg_per_m, d.k_v_deg_per_mps, d.ref_filter_s, d.ts_s, d.plant_dt_s})
+    key.push_back(v);
   return key;
 }
 
@@ -107,6 +110,13 @@ ChainSetup chain_setup(const Scenario& s, ControllerKind k) {
     out.lqg = lqg_design(s);
   }
   c.k_out = s.drive.k_out;
+  if (s.drive.mode == DriveMode::current) {
+    // The chain's command is then a share of the drive's full-scale current, the vehicle's
+    // current limit at the start (a current_limit event lowers the drive's limit, not the scale):
+    // i_cmd = -k_out_a U = -(k_out_a / i_full) U i_full (docs/RIDING.md).
+    c.current_mode = true;
+    c.k_out = s.drive.k_out_a / s.wip.current_limit_a;
+  }
   c.supply_v = s.wip.supply_v;
   c.control_period_s = s.run.control_period_s;
   c.supervisor = s.supervisor;

@@ -11,7 +11,6 @@
 
 #include <nlohmann/json.hpp>
 
-
 namespace amlfc::sim {
 namespace {
 
@@ -57,10 +56,16 @@ public:
   Loop(const Scenario& s, bool record, ControlPort& port, RunResult& res)
       : s_(s), record_(record), port_(port), res_(res), m_(res.metrics), rider_rng_(s.seed * 2 + 1),
         sensor_rng_(s.seed * 2 + 2), wip_(s.wip), sway_(s.rider), sensors_(s.sensors), dt_(s.run.plant_dt_s),
-        ts_(s.run.control_period_s), per_control_(std::lround(ts_ / dt_)), steps_(std::lround(s.run.duration_s / dt_)),
-        x_{s.initial.theta_deg * (1 / kDegPerRad), s.initial.rate_dps * (1 / kDegPerRad), s.initial.y_m, s.initial.v_mps},
+        ts_(s.run.control_period_s), per_control_(std::lround(ts_ / dt_)),
+        steps_(std::lround(s.run.duration_s / dt_)), x_{s.initial.theta_deg * (1 / kDegPerRad),
+                                                        s.initial.rate_dps * (1 / kDegPerRad), s.initial.y_m,
+                                                        s.initial.v_mps},
         fired_(s.events.size(), false), stuck_(s.events.size(), std::numeric_limits<double>::quiet_NaN()),
-        rmse_cap_(std::lround(s.run.rmse_samples)) {
+        rmse_cap_(std::lround(s.run.rmse_samples)), riding_(s.riding()),
+        current_mode_(s.drive.mode == DriveMode::current), i_full_a_(s.wip.current_limit_a),
+        wind_(s.environment, s.seed * 2 + 3), battery_(s.battery) {
+    m_.riding = riding_;
+    if (!s.lean.speed_profile.empty()) lean_.emplace(s.lean, lean_plant(s.wip));
     sensors_.reset(x_.theta_rad, x_.omega_rps); // the analogue filters were on before t = 0
     // A scenario starts mid-ride (RUNNING, soft start done) unless initial.engaged = false.
     was_running_ = s.initial.engaged;
@@ -74,7 +79,7 @@ public:
       if (k % per_control_ == 0) control_instant(t);
       if (k == steps_) break;
       integrate(t, k % per_control_ == 0);
-      if (fall_check()) break;
+      if (fall_check(t + dt_)) break;
     }
     finish();
   }
@@ -104,6 +109,14 @@ private:
   double sum_e2_ = 0, sum_d2_ = 0, last_outside_ = 0;
   long control_samples_ = 0, rmse_n_ = 0, saturated_steps_ = 0;
   const long rmse_cap_;
+  // Riding (docs/RIDING.md); all idle for the paper's scenarios.
+  const bool riding_, current_mode_;
+  const double i_full_a_; // the current a command of 1 asks for (current mode)
+  Wind wind_;
+  Battery battery_;
+  std::optional<RiderLean> lean_;
+  double lean_rad_ = 0, lean_rate_rps_ = 0, power_prev_w_ = 0, headwind_mps_ = 0;
+  double sum_pitch2_ = 0, last_duty_limit_t_ = -1e9, last_current_limit_t_ = -1e9;
 
   /// The one-shot events due by t.
   void fire_events(double t) {
@@ -124,10 +137,13 @@ private:
   /// The outer position loop (docs/CONVENTIONS.md), the position from the wheel encoder.
   Reference outer_loop(double t) {
     const OuterLoop& o = s_.outer;
-    const double y_target = o.y_m * (o.ramp_s > 0 ? std::min(1.0, t / o.ramp_s) : 1.0);
-    const double ref_raw = std::clamp(o.k_y_deg_per_m * (y_target - x_.y_m) - o.k_v_deg_per_mps * x_.v_mps,
-                                      -o.theta_ref_max_deg, o.theta_ref_max_deg) +
-                           pushback_deg_;
+    // Without the position loop (riding) theta_ref is the pushback alone, through the same filter.
+    const double y_target = !o.enabled ? x_.y_m : o.y_m * (o.ramp_s > 0 ? std::min(1.0, t / o.ramp_s) : 1.0);
+    const double lean_deg =
+        !o.enabled ? 0.0
+                   : std::clamp(o.k_y_deg_per_m * (y_target - x_.y_m) - o.k_v_deg_per_mps * x_.v_mps,
+                                -o.theta_ref_max_deg, o.theta_ref_max_deg);
+    const double ref_raw = lean_deg + pushback_deg_;
     // Low-pass (exact first order), so that the outer loop stays slower than the inner one.
     const double alpha = o.ref_filter_s > 0 ? -std::expm1(-ts_ / o.ref_filter_s) : 1.0;
     const double ref = control_samples_ == 0 ? ref_raw * alpha : ref_prev_ + alpha * (ref_raw - ref_prev_);
@@ -145,18 +161,25 @@ private:
     apply_sensor_faults(s_.events, t, raw, reading, sensors_, stuck_);
     const Reference r = outer_loop(t);
     Sample row{};
-    const ControlReply c = port_.step(
-        {t, raw, reading, r.ref_deg, r.ref_rate_dps, r.ref_accel_dps2, x_.y_m - r.y_target_m, x_.v_mps, rider_present_},
-        row);
+    const ControlReply c = port_.step({t, raw, reading, r.ref_deg, r.ref_rate_dps, r.ref_accel_dps2,
+                                       x_.y_m - r.y_target_m, x_.v_mps, rider_present_, aux_.duty_needed},
+                                      row);
     duty_cmd_ = c.duty_cmd; // 0 unless RUNNING, and never a non-finite duty
     pushback_deg_ = c.ref_offset_deg;
     in_.duty = core::duty_from_pwm<double>(c.pwm); // Algorithm 2's register, as the H-bridge applies it
-    account(t, r, c);
+    if (current_mode_) {
+      // The same register sets a share of the full-scale current (core::ChainConfig::current_mode).
+      in_.drive.mode = DriveMode::current;
+      in_.drive.current_cmd_a = in_.duty * i_full_a_;
+      in_.drive.duty_limit = s_.drive.duty_limit;
+    }
+    const PlatformPitch pitch = platform_pitch(x_, lean_rad_, lean_rate_rps_);
+    account(t, r, c, pitch.theta_rad * kDegPerRad);
     if (record_) {
       const double e = r.ref_deg - reading.theta_deg, de = r.ref_rate_dps - reading.rate_dps;
       row.t_s = t;
-      row.theta_deg = x_.theta_rad * kDegPerRad;
-      row.rate_dps = x_.omega_rps * kDegPerRad;
+      row.theta_deg = pitch.theta_rad * kDegPerRad;
+      row.rate_dps = pitch.omega_rps * kDegPerRad;
       row.y_m = x_.y_m;
       row.v_mps = x_.v_mps;
       row.y_target_m = r.y_target_m;
@@ -175,12 +198,20 @@ private:
       row.sup_state = static_cast<int>(c.safety);
       row.sup_fault = static_cast<int>(c.fault != core::Fault::none ? c.fault : c.blocked);
       row.ref_offset_deg = c.ref_offset_deg;
+      row.speed_kmh = x_.v_mps * 3.6;
+      row.lean_deg = lean_rad_ * kDegPerRad;
+      row.com_deg = x_.theta_rad * kDegPerRad;
+      row.duty_needed = aux_.duty_needed;
+      row.battery_v = supply_v();
+      row.soc = s_.battery.enabled ? battery_.soc() : std::numeric_limits<double>::quiet_NaN();
+      row.grade_pct = grade_pct_at(s_.road, x_.y_m);
+      row.headwind_mps = headwind_mps_;
       res_.samples.push_back(row);
     }
   }
 
   /// The metrics of one control instant: faults and motor-off times, eq. 23's sum, RMS duty, settling.
-  void account(double t, const Reference& r, const ControlReply& c) {
+  void account(double t, const Reference& r, const ControlReply& c, double pitch_deg) {
     if (!c.valid) ++m_.invalid_outputs;
     if (m_.fault == core::Fault::none && (c.fault != core::Fault::none || c.blocked != core::Fault::none)) {
       m_.fault = c.fault != core::Fault::none ? c.fault : c.blocked;
@@ -190,14 +221,19 @@ private:
     if (!running && std::isnan(m_.motor_off_t_s)) m_.motor_off_t_s = was_running_ ? t : 0; // 0: it never ran
     was_running_ = running;
     m_.final_state = c.safety;
-    const double theta_deg = x_.theta_rad * kDegPerRad;
+    // The true platform pitch (the COM angle for the paper's scenarios, which have no lean).
+    const double e_deg = r.ref_deg - pitch_deg;
     if (rmse_n_ < rmse_cap_) {
-      sum_e2_ += (r.ref_deg - theta_deg) * (r.ref_deg - theta_deg); // eq. 23 on the true angle error
+      sum_e2_ += e_deg * e_deg; // eq. 23 on the true angle error
       ++rmse_n_;
     }
     sum_d2_ += in_.duty * in_.duty;
-    if (std::abs(theta_deg - r.ref_deg) > s_.run.settle_band_deg) last_outside_ = t + ts_;
+    if (std::abs(e_deg) > s_.run.settle_band_deg) last_outside_ = t + ts_;
     ++control_samples_;
+    if (riding_) {
+      sum_pitch2_ += e_deg * e_deg;
+      if (c.ref_offset_deg != 0) m_.ride.pushback_s += ts_;
+    }
   }
 
   /// One plant step of dt with RK4, the rider's and the events' forces, and the sensors' sample.
@@ -207,6 +243,7 @@ private:
       if (e.type == EventType::force_pulse && active(e, t)) force += e.force_n;
     in_.force_n = force;
     if (record_ && !res_.samples.empty() && control_instant) res_.samples.back().force_n = force;
+    if (riding_) ride_inputs();
     auto derivative = [&](const PlantState& st) {
       return s_.model == VehicleModel::wip ? wip_derivative(st, in_, wip_, &aux_)
                                            : cartpole_derivative(st, in_, s_.cartpole, wip_, &aux_);
@@ -215,16 +252,64 @@ private:
     // evaluation at the new state would cost a fifth of the plant's time for a 1 ms refinement.
     x_ = rk4(derivative, x_, dt_);
     if (aux_.current_limited || std::abs(duty_cmd_) >= 1) ++saturated_steps_;
-    sensors_.sample(x_.theta_rad, x_.omega_rps, aux_.accel_mps2, sensor_rng_);
+    if (riding_) ride_account(t);
+    const PlatformPitch pitch = platform_pitch(x_, lean_rad_, lean_rate_rps_);
+    sensors_.sample(pitch.theta_rad, pitch.omega_rps, aux_.accel_mps2, sensor_rng_);
     m_.peak_theta_deg = std::max(m_.peak_theta_deg, std::abs(x_.theta_rad) * kDegPerRad);
     m_.simulated_s = t + dt_;
   }
 
-  /// |theta| past the fall angle (or not finite) ends the run.
-  bool fall_check() {
+  /// |theta| past the fall angle (or not finite) ends the run. A fall within kCauseWindowS of the
+  /// drive running out of headroom is a nosedive (duty_limit), else of the current limit.
+  bool fall_check(double t) {
     const double theta_deg = std::abs(x_.theta_rad) * kDegPerRad;
     m_.fell = theta_deg > s_.run.fall_angle_deg || !std::isfinite(x_.theta_rad);
+    if (m_.fell && riding_) {
+      constexpr double kCauseWindowS = 1.0;
+      m_.ride.fall_cause = !std::isfinite(x_.theta_rad)                 ? FallCause::not_finite
+                           : t - last_duty_limit_t_ <= kCauseWindowS    ? FallCause::duty_limit
+                           : t - last_current_limit_t_ <= kCauseWindowS ? FallCause::current_limit
+                                                                        : FallCause::overturn;
+    }
     return m_.fell;
+  }
+
+  /// The bridge's supply now: the battery's terminal voltage at the last step's load, or the
+  /// constant supply.
+  double supply_v() const {
+    return s_.battery.enabled ? battery_.at(power_prev_w_).voltage_v : wip_.supply_v;
+  }
+
+  /// The wind, the road, the rider's lean and the supply for the coming plant step
+  /// (docs/RIDING.md, "Interfaces for the closed loop").
+  void ride_inputs() {
+    headwind_mps_ = wind_.step(dt_);
+    in_.road = road_load(s_.road, x_.y_m, headwind_mps_);
+    if (lean_) {
+      const Lean l = lean_->step(dt_, {x_.v_mps, pushback_deg_, road_moment_nm(x_, in_.road, wip_)});
+      lean_rad_ = l.lean_rad;
+      lean_rate_rps_ = l.lean_rate_rps;
+      in_.lean_rate_rps = l.lean_rate_rps;
+    }
+    if (s_.battery.enabled) in_.drive.supply_v = supply_v();
+  }
+
+  /// The battery's draw and the ride's figures for the step just integrated.
+  void ride_account(double t) {
+    if (s_.battery.enabled) battery_.step(dt_, aux_.power_w);
+    power_prev_w_ = aux_.power_w;
+    RideMetrics& r = m_.ride;
+    const double speed_kmh = x_.v_mps * 3.6;
+    r.max_speed_kmh = std::max(r.max_speed_kmh, speed_kmh);
+    r.distance_m += std::abs(x_.v_mps) * dt_;
+    const double duty = current_mode_ ? std::abs(aux_.duty_needed) : std::abs(in_.duty);
+    r.peak_duty = std::max(r.peak_duty, duty);
+    if (duty > s_.supervisor.pushback_duty) r.time_above_pushback_duty_s += dt_;
+    r.peak_current_a = std::max(r.peak_current_a, std::abs(aux_.current_a));
+    if (!s_.battery.enabled) r.energy_wh += aux_.power_w * dt_ / 3600;
+    const bool duty_out = current_mode_ ? aux_.duty_saturated : std::abs(duty_cmd_) >= s_.supervisor.max_duty;
+    if (duty_out) last_duty_limit_t_ = t + dt_;
+    if (aux_.current_limited) last_current_limit_t_ = t + dt_;
   }
 
   void finish() {
@@ -233,10 +318,32 @@ private:
     m_.saturated_s = static_cast<double>(saturated_steps_) * dt_;
     m_.settling_s = m_.fell ? std::numeric_limits<double>::quiet_NaN() : last_outside_;
     m_.final_y_error_m = s_.outer.y_m - x_.y_m;
+    if (riding_) {
+      RideMetrics& r = m_.ride;
+      r.mean_speed_kmh = m_.simulated_s > 0 ? r.distance_m / m_.simulated_s * 3.6 : 0;
+      r.duty_margin = (current_mode_ ? s_.drive.duty_limit : 1.0) - r.peak_duty;
+      if (s_.battery.enabled) {
+        r.energy_wh = battery_.energy_wh();
+        r.soc_end = battery_.soc();
+      }
+      if (r.distance_m >= 10) r.wh_per_km = r.energy_wh / (r.distance_m / 1000);
+      r.pitch_rmse_deg = std::sqrt(sum_pitch2_ / static_cast<double>(std::max(1L, control_samples_)));
+    }
   }
 };
 
 } // namespace
+
+const char* to_string(FallCause c) {
+  switch (c) {
+  case FallCause::none: return "none";
+  case FallCause::duty_limit: return "duty_limit";
+  case FallCause::current_limit: return "current_limit";
+  case FallCause::overturn: return "overturn";
+  case FallCause::not_finite: return "not_finite";
+  }
+  return "?";
+}
 
 LocalChain::LocalChain(const ChainSetup& setup) {
   const auto r = setup.lqg ? chain_.configure(setup.config, *setup.lqg) : chain_.configure(setup.config);
@@ -255,6 +362,7 @@ ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
   ci.y_err_m = in.y_err_m;
   ci.v_mps = in.v_mps;
   ci.rider_present = in.rider_present;
+  ci.drive_duty = in.drive_duty;
   const core::ChainOutput<double> r = chain_.step(ci);
   row.beta_m = r.beta_m;
   row.beta_v = r.beta_v;
@@ -269,7 +377,13 @@ ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
       row.de_width[k] = sys->de.width[k];
     }
   }
-  return {r.pwm, r.u.valid(), r.u.u, r.safety.duty, r.safety.state, r.safety.fault, r.safety.blocked,
+  return {r.pwm,
+          r.u.valid(),
+          r.u.u,
+          r.safety.duty,
+          r.safety.state,
+          r.safety.fault,
+          r.safety.blocked,
           r.safety.theta_ref_offset_deg};
 }
 
@@ -289,7 +403,8 @@ std::string to_csv(const RunResult& r) {
   for (const char* g : {"e_mean", "e_width", "de_mean", "de_width"})
     for (std::size_t k = 0; k < (g[0] == 'e' ? Sample::n_e : Sample::n_de); ++k)
       out += "," + std::string(g) + "_" + std::to_string(k) + (g[0] == 'e' ? "_deg" : "_dps");
-  out += ",beta_m,beta_v,p_e_deg,sup_state,sup_fault,ref_offset_deg\n";
+  out += ",beta_m,beta_v,p_e_deg,sup_state,sup_fault,ref_offset_deg,speed_kmh,lean_deg,com_deg,duty_needed,"
+         "battery_v,soc,grade_pct,headwind_mps\n";
   char buf[64];
   auto num = [&](double v) {
     std::snprintf(buf, sizeof buf, "%.10g,", v);
@@ -311,7 +426,9 @@ std::string to_csv(const RunResult& r) {
     num(s.beta_v);
     num(s.p_e);
     out += std::to_string(s.sup_state) + "," + std::to_string(s.sup_fault) + ",";
-    num(s.ref_offset_deg);
+    for (double v : {s.ref_offset_deg, s.speed_kmh, s.lean_deg, s.com_deg, s.duty_needed, s.battery_v, s.soc,
+                     s.grade_pct, s.headwind_mps})
+      num(v);
     out.back() = '\n';
   }
   return out;
@@ -337,6 +454,22 @@ std::string to_json(const RunResult& r) {
                       {"motor_off_t_s", finite_or_null(m.motor_off_t_s)},
                       {"final_state", core::to_string(m.final_state)},
                       {"simulated_s", m.simulated_s}};
+  if (m.riding) { // docs/RIDING.md, "Ride metrics"
+    const RideMetrics& d = m.ride;
+    j.update({{"max_speed_kmh", finite_or_null(d.max_speed_kmh)},
+              {"mean_speed_kmh", finite_or_null(d.mean_speed_kmh)},
+              {"distance_m", finite_or_null(d.distance_m)},
+              {"peak_duty", finite_or_null(d.peak_duty)},
+              {"time_above_pushback_duty_s", finite_or_null(d.time_above_pushback_duty_s)},
+              {"duty_margin", finite_or_null(d.duty_margin)},
+              {"peak_current_a", finite_or_null(d.peak_current_a)},
+              {"energy_wh", finite_or_null(d.energy_wh)},
+              {"wh_per_km", finite_or_null(d.wh_per_km)},
+              {"pitch_rmse_deg", finite_or_null(d.pitch_rmse_deg)},
+              {"pushback_s", finite_or_null(d.pushback_s)},
+              {"soc_end", finite_or_null(d.soc_end)},
+              {"fall_cause", to_string(d.fall_cause)}});
+  }
   return j.dump();
 }
 
@@ -350,7 +483,18 @@ std::string summary_line(const RunResult& r) {
       r.scenario.c_str(), r.controller.c_str(), m.rmse_deg, m.fell ? "FELL" : "upright",
       std::isfinite(m.settling_s) ? std::to_string(m.settling_s).substr(0, 5).c_str() : "-", m.peak_theta_deg,
       m.final_y_error_m, m.rms_duty, m.saturated_s);
-  return buf;
+  std::string line = buf;
+  if (m.riding) {
+    const RideMetrics& d = m.ride;
+    std::snprintf(buf, sizeof buf,
+                  "\n%-29s max %.1f km/h  mean %.1f km/h  %.0f m  pitch RMSE %.3f deg  peak duty %.3f  "
+                  "peak current %.0f A  %.1f Wh  pushback %.1f s%s%s",
+                  "", d.max_speed_kmh, d.mean_speed_kmh, d.distance_m, d.pitch_rmse_deg, d.peak_duty,
+                  d.peak_current_a, d.energy_wh, d.pushback_s, m.fell ? "  fall: " : "",
+                  m.fell ? to_string(d.fall_cause) : "");
+    line += buf;
+  }
+  return line;
 }
 
 } // namespace amlfc::sim

@@ -28,6 +28,36 @@ struct Sample {
   // their integer codes, and the pushback offset in theta_ref.
   int sup_state, sup_fault;
   double ref_offset_deg;
+  // Riding (docs/RIDING.md): theta_deg above is the platform pitch the sensors see; com_deg the
+  // pendulum's COM angle psi = theta + lean. The drive's needed duty, the battery's terminal
+  // voltage and state of charge (the supply and NaN without a battery), the road and the wind.
+  double speed_kmh, lean_deg, com_deg, duty_needed, battery_v, soc, grade_pct, headwind_mps;
+};
+
+/// Why a run fell (Metrics::fall_cause).
+enum class FallCause {
+  none,
+  duty_limit,    // the drive had run out of voltage headroom (a nosedive)
+  current_limit, // the motor was at its current limit
+  overturn,      // neither: the controller let it go
+  not_finite,    // the state stopped being a number
+};
+const char* to_string(FallCause c);
+
+/// The figures of a ride (docs/RIDING.md), reported for scenarios that ride (Scenario::riding()).
+struct RideMetrics {
+  double max_speed_kmh = 0, mean_speed_kmh = 0; // mean: distance over the simulated time
+  double distance_m = 0;                        // along the road, |v| integrated
+  double peak_duty = 0;                         // largest |duty| the drive needed (current mode) or applied
+  double time_above_pushback_duty_s = 0;        // time that duty spent above supervisor.pushback_duty
+  double duty_margin = 0;                       // the drive's duty limit (d_max; 1 in duty mode) - peak_duty
+  double peak_current_a = 0;                    // largest |motor current|
+  double energy_wh = 0;                         // from the cells (battery), or into the motor (no battery)
+  double wh_per_km = std::numeric_limits<double>::quiet_NaN(); // NaN for less than 10 m
+  double pitch_rmse_deg = 0; // platform pitch against theta_ref (with its pushback), every sample
+  double pushback_s = 0;     // time with a pushback offset on theta_ref
+  double soc_end = std::numeric_limits<double>::quiet_NaN(); // NaN without a battery
+  FallCause fall_cause = FallCause::none;
 };
 
 struct Metrics {
@@ -45,6 +75,8 @@ struct Metrics {
   double fault_t_s = std::numeric_limits<double>::quiet_NaN();     // when; NaN if never
   double motor_off_t_s = std::numeric_limits<double>::quiet_NaN(); // RUNNING ended (0: never ran)
   core::SafetyState final_state = core::SafetyState::running;
+  bool riding = false; // the scenario rides: `ride` holds its figures
+  RideMetrics ride;
 };
 
 struct RunResult {
@@ -64,6 +96,7 @@ struct ControlInput {
   double ref_deg, ref_rate_dps, ref_accel_dps2; // theta_ref and its first two derivatives
   double y_err_m, v_mps;                        // y - y_target and y' (wheel encoder)
   bool rider_present;                           // the footpad switch
+  double drive_duty;                            // current mode: the duty the drive needed last step
 };
 
 /// What it answers: the H-bridge command, and the values the CSV records.

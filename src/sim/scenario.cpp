@@ -278,7 +278,10 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
   } else if (section == "target") {
     if (!r.field<OuterLoop>(kTargetFields, s.outer, section, key, n)) r.unknown(n, section, key);
   } else if (section == "outer") {
-    if (!r.field<OuterLoop>(kOuterFields, s.outer, section, key, n)) r.unknown(n, section, key);
+    if (key == "enabled")
+      s.outer.enabled = r.boolean(n, "outer.enabled");
+    else if (!r.field<OuterLoop>(kOuterFields, s.outer, section, key, n))
+      r.unknown(n, section, key);
   } else if (section == "vehicle") {
     if (key == "preset") {
       apply_preset(s, r.choice<VehiclePreset>(n, "vehicle.preset",
@@ -469,15 +472,37 @@ std::vector<std::string> list_scenarios() {
   return names;
 }
 
+std::vector<std::string> list_ride_scenarios() {
+  std::vector<std::string> names;
+  for (const auto& b : builtin_ride()) names.push_back(std::string("ride/") + b.name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<std::string> expand_scenarios(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const auto& n : names) {
+    const auto group = n == "paper"  ? list_scenarios()
+                       : n == "ride" ? list_ride_scenarios()
+                                     : std::vector<std::string>{n};
+    out.insert(out.end(), group.begin(), group.end());
+  }
+  return out;
+}
+
 ScenarioText find_scenario(const std::string& name_or_path) {
   for (const auto& b : builtin_scenarios())
     if (name_or_path == b.name) return {b.toml, std::string("scenarios/") + b.name + ".toml", b.name};
   for (const auto& b : builtin_faults())
     if (name_or_path == std::string("faults/") + b.name)
       return {b.toml, std::string("scenarios/faults/") + b.name + ".toml", b.name};
+  for (const auto& b : builtin_ride())
+    if (name_or_path == std::string("ride/") + b.name)
+      return {b.toml, std::string("scenarios/ride/") + b.name + ".toml", b.name};
   if (!std::filesystem::exists(name_or_path)) {
     std::string names;
     for (const auto& n : list_scenarios()) names += (names.empty() ? "" : ", ") + n;
+    for (const auto& n : list_ride_scenarios()) names += ", " + n;
     throw io::InputError(name_or_path, 0,
                          "no such scenario file, and not a built-in scenario (" + names + ")");
   }
@@ -621,12 +646,14 @@ void apply_preset(Scenario& s, VehiclePreset preset) {
     s.road.crr = 0.012;
     s.battery = BatteryParams{};
     s.battery.enabled = true;
+    s.outer.enabled = false; // single-wheel firmware has no position loop: the rider sets the speed
   } else {
     s.wip = WipParams{};
     s.drive.mode = DriveMode::duty;
     s.road.cda_m2 = 0;
     s.road.crr = 0;
     s.battery.enabled = false;
+    s.outer.enabled = true;
   }
 }
 

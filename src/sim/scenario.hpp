@@ -38,9 +38,11 @@ struct InitialState { // [initial]
   bool engaged = true; // start RUNNING, mid-ride; false: READY, the rider must engage (docs/SUPERVISOR.md)
 };
 
-struct OuterLoop {   // [target] and [outer]: docs/CONVENTIONS.md
-  double y_m = 0;    // final y_target
-  double ramp_s = 8; // y_target ramps from 0 to y_m over this time
+struct OuterLoop {     // [target] and [outer]: docs/CONVENTIONS.md
+  bool enabled = true; // false: no position loop, theta_ref is the pushback alone (riding: the rider
+                       // leans to set the speed, docs/RIDING.md); the euc preset turns it off
+  double y_m = 0;      // final y_target
+  double ramp_s = 8;   // y_target ramps from 0 to y_m over this time
   double k_y_deg_per_m = 3;
   double k_v_deg_per_mps = 4;
   double theta_ref_max_deg = 4;
@@ -119,7 +121,11 @@ struct Scenario {
   core::PidParams<double> pid;                                            // [pid]: the paper's gains
   core::SupervisorParams<double> supervisor;                              // [supervisor] (docs/SUPERVISOR.md)
   std::vector<Event> events;
-  Expectation expect;               // [expect]
+  Expectation expect; // [expect]
+
+  /// A ride (docs/RIDING.md): the euc preset or a rider who leans to a speed profile. Its runs
+  /// report the ride metrics and the CSV the riding columns are meaningful for.
+  bool riding() const { return preset == VehiclePreset::euc || !lean.speed_profile.empty(); }
   std::map<std::string, int> lines; // "section.key" -> its line in the source, for later checks
 
   /// The line of "section.key" in the source, 0 if it was not there (a default or a --set).
@@ -139,8 +145,13 @@ struct ScenarioText {
   std::string toml, source, name;
 };
 ScenarioText find_scenario(const std::string& name_or_path);
-/// Names of the built-in scenarios.
+/// Names of the built-in paper scenarios (the default set of compare, report and demo).
 std::vector<std::string> list_scenarios();
+/// The built-in ride scenarios (scenarios/ride/), as ride/NAME.
+std::vector<std::string> list_ride_scenarios();
+/// A list of scenario names with the groups expanded: "paper" is list_scenarios(), "ride" is
+/// list_ride_scenarios(); other names stay as they are.
+std::vector<std::string> expand_scenarios(const std::vector<std::string>& names);
 /// apply_override's error for the assignment itself (malformed, an unknown key, a value of the
 /// wrong type or out of its range), whatever the rest of the scenario holds; what() is
 /// "--set ASSIGNMENT: MESSAGE".

@@ -41,6 +41,10 @@ template <typename T> struct ChainConfig {
   T k_out = T(1);                // [duty per unit of U] duty = -k_out U (AMLFC, fuzzy, PID)
   T supply_v = T(24);            // [V] the H-bridge's supply: duty = -u_c / supply_v (AFSMC)
   T control_period_s = T(0.005); // [s] Ts: the PID's integral, AFSMC's adaptation, the supervisor's dt
+  // Current (torque) drive (docs/RIDING.md): the "duty" the chain commands is then a share of the
+  // drive's full-scale current, i_cmd = duty * i_full (k_out = k_out_a / i_full), and the duty
+  // pushback watches the duty the drive reports it needs (ChainInput::drive_duty).
+  bool current_mode = false;
   SupervisorParams<T> supervisor{};
   bool engaged = true; // start RUNNING with the soft start done (mid-ride), else DISABLED
   friend constexpr bool operator==(const ChainConfig&, const ChainConfig&) = default;
@@ -59,21 +63,22 @@ template <typename T> struct ChainInput {
   T theta_deg = T(0); // [deg] inclinometer reading, NaN when the sensor says it is invalid
   T rate_dps = T(0);  // [deg/s] gyro reading, likewise
   std::uint16_t tilt_counts = 2048, gyro_counts = 2048; // [counts] the ADC codes (rail checks)
-  T ref_deg = T(0);       // [deg] theta_ref, with the supervisor's pushback offset already added
-  T ref_rate_dps = T(0);  // [deg/s] theta'_ref
-  T y_err_m = T(0);       // [m] y - y_target (the LQG's outer loop)
-  T v_mps = T(0);         // [m/s] y', the wheel encoder
+  T ref_deg = T(0);           // [deg] theta_ref, with the supervisor's pushback offset already added
+  T ref_rate_dps = T(0);      // [deg/s] theta'_ref
+  T y_err_m = T(0);           // [m] y - y_target (the LQG's outer loop)
+  T v_mps = T(0);             // [m/s] y', the wheel encoder
   bool rider_present = false; // the footpad switch
   bool late = false;          // control instants were skipped: a missed deadline
+  T drive_duty = T(0);        // [-] current mode: the duty the drive needs for its current (signed)
 };
 
 /// What one step gives: the motor command, and what a log records.
 template <typename T> struct ChainOutput {
-  ControlOutput<T> u{};          // the controller's output (U, volts for AFSMC, duty for the LQG)
-  SupervisorOutput<T> safety{};  // the supervisor's verdict; safety.duty is the duty commanded
-  PwmCommand pwm{};              // Algorithm 2: what the H-bridge gets
-  T p_e = T(0);                  // [deg] AMLFC's propagation error (eq. 9); 0 for the others
-  T beta_m = T(0), beta_v = T(0); // AMLFC's rates as stored; 0 for the others
+  ControlOutput<T> u{};                // the controller's output (U, volts for AFSMC, duty for the LQG)
+  SupervisorOutput<T> safety{};        // the supervisor's verdict; safety.duty is the duty commanded
+  PwmCommand pwm{};                    // Algorithm 2: what the H-bridge gets
+  T p_e = T(0);                        // [deg] AMLFC's propagation error (eq. 9); 0 for the others
+  T beta_m = T(0), beta_v = T(0);      // AMLFC's rates as stored; 0 for the others
   std::uint32_t controller_cycles = 0; // the controller's own step, in the clock's ticks
 };
 
@@ -141,6 +146,7 @@ template <typename To, typename From> constexpr ChainConfig<To> convert_config(c
   t.k_out = To(c.k_out);
   t.supply_v = To(c.supply_v);
   t.control_period_s = To(c.control_period_s);
+  t.current_mode = c.current_mode;
   t.supervisor = convert_params<To>(c.supervisor);
   t.engaged = c.engaged;
   return t;
@@ -152,7 +158,8 @@ public:
 
   /// Takes a configuration; on anything but ok nothing changes (the previous one, if any, stays).
   ChainResult configure(const ChainConfig<T>& c) {
-    if (c.controller < ControllerId::amlfc || c.controller > ControllerId::lqg) return ChainResult::unknown_controller;
+    if (c.controller < ControllerId::amlfc || c.controller > ControllerId::lqg)
+      return ChainResult::unknown_controller;
     if (!valid_common(c)) return ChainResult::bad_config;
     switch (c.controller) {
     case ControllerId::amlfc:
@@ -184,6 +191,7 @@ public:
     k_out_ = c.k_out;
     supply_v_ = c.supply_v;
     sup_p_ = c.supervisor;
+    current_mode_ = c.current_mode;
     sup_s_ = c.engaged ? running_state(sup_p_) : SupervisorState<T>{};
     configured_ = true;
     return ChainResult::ok;
@@ -235,8 +243,10 @@ public:
     si.rider_present = in.rider_present;
     si.duty_valid = out.u.valid();
     si.duty = out.u.valid() ? duty(out.u.u) : T(0); // invalid output: motor off
-    out.safety = core::step(sup_p_, sup_s_, si);  // 0 in every state but RUNNING, and finite
-    out.pwm = pwm_command(out.safety.duty);       // Algorithm 2
+    si.watch_drive_duty = current_mode_;
+    si.drive_duty = in.drive_duty;
+    out.safety = core::step(sup_p_, sup_s_, si); // 0 in every state but RUNNING, and finite
+    out.pwm = pwm_command(out.safety.duty);      // Algorithm 2
     return out;
   }
 
@@ -300,13 +310,14 @@ private:
     case ControllerId::afsmc:
       // theta''_ref = 0: the outer loop's reference differenced twice carries y'', which the motor
       // voltage sets at once, so it would feed AFSMC's own previous output back (docs/BASELINES.md).
-      return core::step(slot_.afsmc.p, slot_.afsmc.s, AfsmcInput<T>{e, de, in.theta_deg, in.rate_dps, T(0)}, ts_s_);
+      return core::step(slot_.afsmc.p, slot_.afsmc.s, AfsmcInput<T>{e, de, in.theta_deg, in.rate_dps, T(0)},
+                        ts_s_);
     case ControllerId::lqg:
       // The readings in SI, and theta_ref as e + theta (to rounding): the LQG tracks the shared outer
       // loop's lean, which eq. 23 measures every controller against.
       return core::step(slot_.lqg.p, slot_.lqg.s,
-                        LqgInput<T>{in.theta_deg / deg_per_rad, in.rate_dps / deg_per_rad, in.y_err_m, in.v_mps,
-                                    (e + in.theta_deg) / deg_per_rad});
+                        LqgInput<T>{in.theta_deg / deg_per_rad, in.rate_dps / deg_per_rad, in.y_err_m,
+                                    in.v_mps, (e + in.theta_deg) / deg_per_rad});
     }
     return {T(0), Status::bad_parameters};
   }
@@ -321,6 +332,7 @@ private:
   // configure() sets every member: until then they only have to be harmless.
   ControllerId id_{};       // what the slot holds (configured or not)
   bool configured_ = false; // the slot's controller runs
+  bool current_mode_ = false;
   T ts_s_{}, k_out_{}, supply_v_{};
   Slot slot_;
   SupervisorParams<T> sup_p_{};

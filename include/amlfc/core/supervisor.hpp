@@ -193,6 +193,10 @@ template <typename T> struct SupervisorInput {
   bool rider_present = false; // footpad switch
   T duty = T(0);              // [-] the controller's duty command (docs/CONVENTIONS.md: duty = -k_out U)
   bool duty_valid = false;    // the controller's status was ok
+  // Current (torque) drive, docs/RIDING.md: the command is a share of the drive's full current, and
+  // what runs out is the voltage, so the pushback watches the duty the drive reports it needs.
+  bool watch_drive_duty = false; // false: the pushback watches the command (duty mode)
+  T drive_duty = T(0);           // [-] the drive's needed duty (signed); not finite: the command is watched
 };
 
 template <typename T> struct SupervisorOutput {
@@ -434,8 +438,9 @@ inline SupervisorOutput<T> step(const SupervisorParams<T>& p, SupervisorState<T>
 
   // Pushback: toward -sign(duty) pushback_deg above the threshold, else toward 0; rate-limited,
   // faster away from 0 than back (a step that crosses 0 stops at 0 first).
-  const bool push = d::magnitude(duty) > p.pushback_duty;
-  const T target = push ? (duty > T(0) ? -p.pushback_deg : p.pushback_deg) : T(0);
+  const T watched = in.watch_drive_duty && std::isfinite(in.drive_duty) ? in.drive_duty : duty;
+  const bool push = d::magnitude(watched) > p.pushback_duty;
+  const T target = push ? (watched > T(0) ? -p.pushback_deg : p.pushback_deg) : T(0);
   const T o = s.offset_deg;
   const bool outward = (target > o && o >= T(0)) || (target < o && o <= T(0));
   if (outward) {
