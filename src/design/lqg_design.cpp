@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -123,7 +124,8 @@ SensorPathModel full_model(const sim::WipParams& vehicle, const LqgSetup& s) {
 
   // Plant at upright with the duty and the rider force as inputs; the force column from the
   // model itself (at rest the force enters R1 and R2 linearly, so the difference is exact).
-  const sim::Linear lin = sim::linearise_wip_analytic(vehicle);
+  const sim::Linear lin = s.current_full_a > 0 ? sim::linearise_wip_current(vehicle, s.current_full_a)
+                                               : sim::linearise_wip_analytic(vehicle);
   Eigen::MatrixXd ac(4, 4), bc(4, 2);
   for (Eigen::Index i = 0; i < 4; ++i) {
     const auto ui = static_cast<std::size_t>(i);
@@ -243,12 +245,12 @@ Eigen::VectorXcd sorted_eigenvalues(const Eigen::MatrixXd& a) {
 
 double spectral_radius(const Eigen::MatrixXd& a) { return std::abs(sorted_eigenvalues(a)(0)); }
 
-std::vector<sim::WipParams> rider_grid() {
+std::vector<sim::WipParams> rider_grid(const sim::WipParams& nominal) {
   std::vector<sim::WipParams> g;
-  const double h = sim::WipParams{}.rider_com_height_m;
+  const double h = nominal.rider_com_height_m;
   for (double mass : {50.0, 75.0, 100.0, 125.0, 150.0})
     for (double scale : {0.8, 1.0, 1.2}) {
-      sim::WipParams p;
+      sim::WipParams p = nominal;
       p.rider_mass_kg = mass;
       p.rider_com_height_m = h * scale;
       g.push_back(p);
@@ -372,6 +374,7 @@ LqgDesign design_lqg(const LqgSetup& s) {
   const double z_max = e_max * s.integral_time_s;
   d.q = ce.transpose() * ce / (e_max * e_max);
   d.q(kOmega, kOmega) += 1 / (w_max * w_max);
+  if (s.v_max_mps > 0) d.q(kV, kV) += 1 / (s.v_max_mps * s.v_max_mps);
   d.q(kInt, kInt) += 1 / (z_max * z_max);
   d.r = 1 / (s.duty_max * s.duty_max);
   const Eigen::MatrixXd rm = Eigen::MatrixXd::Constant(1, 1, d.r);
@@ -385,9 +388,13 @@ LqgDesign design_lqg(const LqgSetup& s) {
       sorted_eigenvalues(d.model.a * (Eigen::MatrixXd::Identity(kN, kN) - d.kalman.l * d.model.c));
 
   d.spectral_radius = spectral_radius(closed_loop(d, s.vehicle));
-  for (const auto& v : rider_grid())
+  for (const auto& v : rider_grid(s.vehicle))
     d.spectral_radius_rider_sweep =
         std::max(d.spectral_radius_rider_sweep, spectral_radius(closed_loop(d, v)));
+  if (s.current_full_a > 0) { // the plant-only design of lqr_design.hpp is a duty-mode design
+    d.plant_only_gain_spectral_radius = std::numeric_limits<double>::quiet_NaN();
+    return d;
+  }
   const LqrWeights w = default_lqr_weights();
   const LqrDesign plant_only = design_lqr(s.vehicle, s.ts_s, w.q, w.r);
   d.plant_only_gain_spectral_radius =

@@ -38,6 +38,13 @@ struct LqgSetup {
   double k_y_deg_per_m = 3;   // outer loop (sim::OuterLoop): theta_ref = k_y (y_t - y) - k_v v,
   double k_v_deg_per_mps = 4; //   low-passed with ref_filter_s
   double ref_filter_s = 0.3;
+  // Current (torque) drive, docs/RIDING.md: > 0, the input is a share of this current (the
+  // chain's command in current mode); 0: the paper's duty.
+  double current_full_a = 0;
+  // Riding: the weight on the speed (Bryson: the speed error that costs as much as e_max). 0: none,
+  // the outer loop brings the vehicle to its target. Without an outer loop a small weight keeps the
+  // speed mode detectable in the cost; the rider's lean overrides it.
+  double v_max_mps = 0;
   double ts_s = 0.005;       // control period
   double plant_dt_s = 0.001; // the sensors sample, and the filters step, once per plant step
   // Bryson's rule: the largest acceptable angle error theta - theta_ref, rate, duty, and integral
@@ -127,8 +134,8 @@ double spectral_radius(const Eigen::MatrixXd& a);
 Eigen::VectorXcd sorted_eigenvalues(const Eigen::MatrixXd& a);
 
 /// The rider grid of `amlfc compare --sweep rider`: mass 50..150 kg x COM height 0.8, 1, 1.2 x
-/// nominal, on the nominal vehicle otherwise.
-std::vector<sim::WipParams> rider_grid();
+/// nominal, on the nominal vehicle (the paper's unless given) otherwise.
+std::vector<sim::WipParams> rider_grid(const sim::WipParams& nominal = {});
 
 /// JSON object: the LQR part under the keys of lqr_design_json (ad, bd, q, r, k, closed_loop_poles,
 /// ts_s, riccati_residual) plus states, observer {states, measurements, a, b, c, q, r, l,

@@ -194,6 +194,8 @@ PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipPar
     mm = wip_mass_matrix(ca, pen, p);
   }
 
+  // A force at the axle moves the wheel alone: R1 only (the pendulum feels it through the coupling).
+  if (u.wheel_force_n != 0) r1 += u.wheel_force_n;
   const PlantState dx = solve(x, mm, r1, r2);
   if (aux) {
     *aux = {mot.current_a, tau, mot.limited, dx.v_mps};
@@ -281,7 +283,8 @@ PlantState cartpole_derivative(const PlantState& x, const PlantInput& u, const C
   const double b = ml * c;
   const double cc = pen.inertia_kgm2 + ml * pen.com_m;
   const MassMatrix mm{a, b, cc, a * cc - b * b};
-  const double r1 = force_n + ml * x.omega_rps * x.omega_rps * s - p.friction_n_s_per_m * x.v_mps + f;
+  double r1 = force_n + ml * x.omega_rps * x.omega_rps * s - p.friction_n_s_per_m * x.v_mps + f;
+  if (u.wheel_force_n != 0) r1 += u.wheel_force_n; // at the base
   const double r2 = ml * p.gravity_mps2 * s + f * pen.com_m * c;
 
   const PlantState dx = solve(x, mm, r1, r2);
@@ -340,6 +343,27 @@ Linear linearise_wip_analytic(const WipParams& p) {
   const double pp = (mm.a + mm.b / r) / mm.det;
   const double qq = (mm.c / r + mm.b) / mm.det;
 
+  Linear lin;
+  lin.a[0] = {0, 1, 0, 0};
+  lin.a[1] = {mm.a * mgl / mm.det, -pp * k_w, 0, pp * k_w / r + mm.b * by / mm.det};
+  lin.a[2] = {0, 0, 0, 1};
+  lin.a[3] = {-mm.b * mgl / mm.det, qq * k_w, 0, -qq * k_w / r - mm.c * by / mm.det};
+  lin.b = {0, -pp * k_d, 0, qq * k_d};
+  return lin;
+}
+
+Linear linearise_wip_current(const WipParams& p, double i_full_a) {
+  // As linearise_wip_analytic with k_d = eta n K_t i_full (torque per unit of command) and
+  // k_w = b_g (no back-EMF term).
+  const Pendulum pen = combined_pendulum(p);
+  const MassMatrix mm = wip_mass_matrix(1, pen, p);
+  const double r = p.wheel_radius_m;
+  const double mgl = pen.mass_kg * p.gravity_mps2 * pen.com_m;
+  const double k_d = p.gear_efficiency * p.gear_ratio * p.motor_kt_nm_per_a * i_full_a;
+  const double k_w = p.gear_friction_nm_s_per_rad;
+  const double by = p.rolling_friction_n_s_per_m;
+  const double pp = (mm.a + mm.b / r) / mm.det;
+  const double qq = (mm.c / r + mm.b) / mm.det;
   Linear lin;
   lin.a[0] = {0, 1, 0, 0};
   lin.a[1] = {mm.a * mgl / mm.det, -pp * k_w, 0, pp * k_w / r + mm.b * by / mm.det};

@@ -24,8 +24,9 @@ struct PlantState {
 };
 
 struct PlantInput {
-  double duty = 0;    // H-bridge duty in [-1, 1]; > 0 drives the wheel forward (pitches the body back)
-  double force_n = 0; // external force along the road at the body COM, +y (rider sway, pushes)
+  double duty = 0;          // H-bridge duty in [-1, 1]; > 0 drives the wheel forward (pitches the body back)
+  double force_n = 0;       // external force along the road at the body COM, +y (rider sway, pushes)
+  double wheel_force_n = 0; // external force along the road at the axle, +y (a bump: a pothole edge)
   // Riding at speed (docs/RIDING.md); the defaults leave the paper's plant exactly as it is.
   double lean_rate_rps = 0; // phi': the rider's lean rate relative to the platform (RiderLean)
   DriveRequest drive{};     // duty mode on WipParams::supply_v unless set: current mode, battery voltage
@@ -146,6 +147,11 @@ struct Linear {
 };
 Linear linearise_wip(const WipParams& p);          // numerically (central differences)
 Linear linearise_wip_analytic(const WipParams& p); // from the equations by hand
+/// The same in current (torque) drive (docs/RIDING.md): the input is a share c of the full-scale
+/// current i_full_a, so tau = eta n K_t i_full c - b_g omega_rel and the back-EMF no longer damps
+/// (the drive's current loop cancels it while the voltage allows). Valid at any speed the headroom
+/// covers: with the current set, the torque does not depend on the wheel speed.
+Linear linearise_wip_current(const WipParams& p, double i_full_a);
 /// Largest real part among the eigenvalues of A (the unstable pole, rad/s).
 double unstable_pole_rps(const Linear& lin);
 

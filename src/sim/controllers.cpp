@@ -21,8 +21,8 @@ constexpr ControllerInfo kControllers[] = {
     {ControllerKind::afsmc, "afsmc", "adaptive fuzzy sliding mode", ControllerId::afsmc},
     {ControllerKind::lqg, "lqg",
      "an LQR gain on a Kalman estimate, designed on the nominal vehicle (alias lqr)", ControllerId::lqg},
-    {ControllerKind::pid_tuned, "pid-tuned", "PID with the gains of tuning/pid_tuned.toml",
-     ControllerId::pid},
+    {ControllerKind::pid_tuned, "pid-tuned",
+     "PID with the gains of tuning/pid_tuned.toml (pid_tuned_euc.toml on the euc preset)", ControllerId::pid},
 };
 
 /// What an LQG design depends on: the board's sensors (every field of their table), outer loop
@@ -30,8 +30,10 @@ constexpr ControllerInfo kControllers[] = {
 std::vector<double> design_key(const design::LqgSetup& d) {
   std::vector<double> key;
   for (const auto& f : sensor_fields()) key.push_back(d.sensors.*f.member);
-  for (double v : {d.k_y_deg_per_m, d.k_v_deg_per_mps, d.ref_filter_s, d.ts_s, d.plant_dt_s})
+  for (double v : {d.k_y_deg_per_m, d.k_v_deg_per_mps, d.ref_filter_s, d.ts_s, d.plant_dt_s, d.current_full_a,
+                   d.v_max_mps})
     key.push_back(v);
+  for (const auto& f : wip_fields()) key.push_back(d.vehicle.*f.member);
   return key;
 }
 
@@ -75,6 +77,16 @@ std::shared_ptr<const core::LqgParams<double>> lqg_design(const Scenario& s) {
   setup.ref_filter_s = s.outer.ref_filter_s;
   setup.ts_s = s.run.control_period_s;
   setup.plant_dt_s = s.run.plant_dt_s;
+  if (s.preset == VehiclePreset::euc) {
+    // The preset's nominal vehicle (its 80 kg rider), whatever the scenario's rider.
+    setup.vehicle = euc_wip_params();
+  }
+  if (s.drive.mode == DriveMode::current) setup.current_full_a = s.wip.current_limit_a;
+  if (!s.outer.enabled) {
+    // No position loop: theta_ref is the pushback alone, and the speed is the rider's.
+    setup.k_y_deg_per_m = setup.k_v_deg_per_mps = 0;
+    setup.v_max_mps = 5;
+  }
   static std::mutex mutex;
   static std::map<std::vector<double>, std::shared_ptr<const core::LqgParams<double>>> designs;
   const auto key = design_key(setup);
@@ -99,8 +111,10 @@ ChainSetup chain_setup(const Scenario& s, ControllerKind k) {
     if (info.kind == k) c.controller = info.id;
   c.amlfc = s.amlfc;
   if (k == ControllerKind::pid_tuned) {
-    static const core::PidParams<double> tuned = tuned_pid_params(); // parsed once
-    c.pid = tuned;
+    // Tuned per vehicle: the paper's, or the euc preset's on the ride scenarios. Parsed once.
+    static const core::PidParams<double> tuned = tuned_pid_params("pid_tuned");
+    static const core::PidParams<double> tuned_euc = tuned_pid_params("pid_tuned_euc");
+    c.pid = s.preset == VehiclePreset::euc ? tuned_euc : tuned;
   } else {
     c.pid = s.pid; // [pid] of the scenario: the paper's gains by default
   }
@@ -118,6 +132,14 @@ ChainSetup chain_setup(const Scenario& s, ControllerKind k) {
     c.k_out = s.drive.k_out_a / s.wip.current_limit_a;
   }
   c.supply_v = s.wip.supply_v;
+  if (s.drive.mode == DriveMode::current) {
+    // AFSMC's output is a voltage. In a current drive it is read as a current, by default the one
+    // that voltage drives through the winding at standstill, i = -u_c / R (drive.afsmc_a_per_v):
+    // a share -u_c a_per_v / i_full, so its limit is the full-scale current.
+    const double a_per_v = s.drive.afsmc_a_per_v > 0 ? s.drive.afsmc_a_per_v : 1 / s.wip.motor_resistance_ohm;
+    c.supply_v = s.wip.current_limit_a / a_per_v;
+    c.afsmc.u_max_v = c.supply_v;
+  }
   c.control_period_s = s.run.control_period_s;
   c.supervisor = s.supervisor;
   c.engaged = s.initial.engaged;

@@ -238,10 +238,11 @@ private:
 
   /// One plant step of dt with RK4, the rider's and the events' forces, and the sensors' sample.
   void integrate(double t, bool control_instant) {
-    double force = sway_.step(dt_, rider_rng_);
+    double force = sway_.step(dt_, rider_rng_), wheel_force = 0;
     for (const Event& e : s_.events)
-      if (e.type == EventType::force_pulse && active(e, t)) force += e.force_n;
+      if (e.type == EventType::force_pulse && active(e, t)) (e.at_wheel ? wheel_force : force) += e.force_n;
     in_.force_n = force;
+    in_.wheel_force_n = wheel_force;
     if (record_ && !res_.samples.empty() && control_instant) res_.samples.back().force_n = force;
     if (riding_) ride_inputs();
     auto derivative = [&](const PlantState& st) {
@@ -307,8 +308,13 @@ private:
     if (duty > s_.supervisor.pushback_duty) r.time_above_pushback_duty_s += dt_;
     r.peak_current_a = std::max(r.peak_current_a, std::abs(aux_.current_a));
     if (!s_.battery.enabled) r.energy_wh += aux_.power_w * dt_ / 3600;
-    const bool duty_out = current_mode_ ? aux_.duty_saturated : std::abs(duty_cmd_) >= s_.supervisor.max_duty;
-    if (duty_out) last_duty_limit_t_ = t + dt_;
+    // Out of headroom: the current drive could not realise its command; the duty drive was
+    // commanded to its limit d_max (drive.duty_limit) or beyond.
+    const bool duty_out = current_mode_ ? aux_.duty_saturated : std::abs(duty_cmd_) >= s_.drive.duty_limit;
+    if (duty_out) {
+      last_duty_limit_t_ = t + dt_;
+      r.duty_saturated_s += dt_;
+    }
     if (aux_.current_limited) last_current_limit_t_ = t + dt_;
   }
 
@@ -321,7 +327,7 @@ private:
     if (riding_) {
       RideMetrics& r = m_.ride;
       r.mean_speed_kmh = m_.simulated_s > 0 ? r.distance_m / m_.simulated_s * 3.6 : 0;
-      r.duty_margin = (current_mode_ ? s_.drive.duty_limit : 1.0) - r.peak_duty;
+      r.duty_margin = s_.drive.duty_limit - r.peak_duty;
       if (s_.battery.enabled) {
         r.energy_wh = battery_.energy_wh();
         r.soc_end = battery_.soc();
@@ -462,6 +468,7 @@ std::string to_json(const RunResult& r) {
               {"peak_duty", finite_or_null(d.peak_duty)},
               {"time_above_pushback_duty_s", finite_or_null(d.time_above_pushback_duty_s)},
               {"duty_margin", finite_or_null(d.duty_margin)},
+              {"duty_saturated_s", finite_or_null(d.duty_saturated_s)},
               {"peak_current_a", finite_or_null(d.peak_current_a)},
               {"energy_wh", finite_or_null(d.energy_wh)},
               {"wh_per_km", finite_or_null(d.wh_per_km)},

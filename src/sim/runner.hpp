@@ -50,7 +50,8 @@ struct RideMetrics {
   double distance_m = 0;                        // along the road, |v| integrated
   double peak_duty = 0;                         // largest |duty| the drive needed (current mode) or applied
   double time_above_pushback_duty_s = 0;        // time that duty spent above supervisor.pushback_duty
-  double duty_margin = 0;                       // the drive's duty limit (d_max; 1 in duty mode) - peak_duty
+  double duty_margin = 0;                       // the drive's duty limit d_max (drive.duty_limit) - peak_duty
+  double duty_saturated_s = 0;                  // time the drive was out of headroom (at d_max)
   double peak_current_a = 0;                    // largest |motor current|
   double energy_wh = 0;                         // from the cells (battery), or into the motor (no battery)
   double wh_per_km = std::numeric_limits<double>::quiet_NaN(); // NaN for less than 10 m

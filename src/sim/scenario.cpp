@@ -47,6 +47,9 @@ constexpr Field<DriveParams> kDriveFields[] = {
     // Current mode: below 0.5 the drive wastes half its voltage; 1 leaves no margin at all.
     {"duty_limit", &DriveParams::duty_limit, 0.5, 1, "-", "current mode: largest duty d_max"},
     {"k_out_a", &DriveParams::k_out_a, 0.1, 2000, "A per unit U", "current mode: i_cmd = -k_out_a * U"},
+    // 0: 1/R, the current the voltage drives through the winding at standstill.
+    {"afsmc_a_per_v", &DriveParams::afsmc_a_per_v, 0, 1000, "A/V",
+     "current mode: AFSMC's i_cmd = -this * u_c"},
 };
 using Amlfc = core::AmlfcParams<double>;
 constexpr Field<Amlfc> kControllerFields[] = {
@@ -380,6 +383,8 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
       ev.duration_s = in(0, 1e6, "s");
     else if (key == "force_n" && ev.type == EventType::force_pulse)
       ev.force_n = in(-1e5, 1e5, "N");
+    else if (key == "at" && ev.type == EventType::force_pulse)
+      ev.at_wheel = r.choice<bool>(n, name, {{"body", false}, {"wheel", true}}, "a point of application");
     else if (key == "rider_mass_kg" && (ev.type == EventType::rider_mass || ev.type == EventType::rider_off))
       ev.rider_mass_kg = in(0, 250, "kg");
     else if (key == "current_limit_a" && ev.type == EventType::current_limit)
@@ -642,6 +647,9 @@ void apply_preset(Scenario& s, VehiclePreset preset) {
     s.drive.mode = DriveMode::current;
     s.drive.duty_limit = 0.95;
     s.drive.k_out_a = s.wip.current_limit_a;
+    // AFSMC's volts as the same wheel torque per volt as on the paper's bridge at standstill,
+    // eta n K_t / R = 10.8 N m/V: 10.5 A/V on this motor (1/R = 5 A/V falls, docs/RIDING.md).
+    s.drive.afsmc_a_per_v = 10.5;
     s.road.cda_m2 = 0.45;
     s.road.crr = 0.012;
     s.battery = BatteryParams{};
@@ -650,6 +658,7 @@ void apply_preset(Scenario& s, VehiclePreset preset) {
   } else {
     s.wip = WipParams{};
     s.drive.mode = DriveMode::duty;
+    s.drive.afsmc_a_per_v = 0;
     s.road.cda_m2 = 0;
     s.road.crr = 0;
     s.battery.enabled = false;

@@ -58,6 +58,7 @@ struct DriveParams { // [drive] (supply_v and current_limit_a live in WipParams)
   DriveMode mode = DriveMode::duty;
   double duty_limit = 0.95; // d_max
   double k_out_a = 150;     // A per unit of U (the euc's i_max: full U is full current)
+  double afsmc_a_per_v = 0; // AFSMC's volts in current mode: i_cmd = -afsmc_a_per_v u_c; 0: 1/R
 };
 
 /// vehicle.preset: the paper's vehicle (the default) or a modern electric unicycle (docs/RIDING.md).
@@ -77,7 +78,8 @@ struct Event {
   EventType type = EventType::force_pulse;
   double t_s = 0;
   double duration_s = 0;      // force pulse and sensor faults; 0 = until the end
-  double force_n = 0;         // force_pulse: horizontal at the body COM, +y
+  double force_n = 0;         // force_pulse: along the road, +y, at the body COM (or the axle)
+  bool at_wheel = false;      // force_pulse at = "wheel": at the axle (a pothole edge), not the body
   double rider_mass_kg = 0;   // rider_mass: the new mass; rider_off: the mass left on the vehicle
   double current_limit_a = 0; // current_limit: the drive's new current limit
   SensorId sensor = SensorId::gyro;

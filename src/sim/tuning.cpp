@@ -8,11 +8,11 @@
 
 namespace amlfc::sim {
 
-core::PidParams<double> tuned_pid_params() {
+core::PidParams<double> tuned_pid_params(const std::string& name) {
+  const std::string file = "tuning/" + name + ".toml";
   for (const auto& t : builtin_tuning())
-    if (std::string(t.name) == "pid_tuned") return parse_scenario(t.toml, "tuning/pid_tuned.toml").pid;
-  throw io::InputError("tuning/pid_tuned.toml", 0,
-                       "not built in: run 'amlfc tune pid --out tuning/pid_tuned.toml' and rebuild");
+    if (t.name == name) return parse_scenario(t.toml, file).pid;
+  throw io::InputError(file, 0, "not built in: run 'amlfc tune pid --out " + file + "' and rebuild");
 }
 
 } // namespace amlfc::sim

@@ -933,3 +933,34 @@ TYPED_TEST(SupervisorTyped, DutyIsZeroOutsideRunningAndAlwaysFiniteOverALongRand
 
 } // namespace
 } // namespace amlfc::core
+
+namespace amlfc::core {
+namespace {
+
+// Current drive (docs/RIDING.md): the command is a current, the headroom a duty the drive reports.
+TEST(Supervisor, InCurrentModeThePushbackWatchesTheDriveNotTheCommand) {
+  const SupervisorParams<double> p{};
+  auto run_for = [&](bool watch, double command, double drive_duty) {
+    Rig<double> r; // readings that move, as a live sensor's do
+    r.s = running_state(p);
+    r.in.duty = command;
+    r.in.watch_drive_duty = watch;
+    r.in.drive_duty = drive_duty;
+    return r.steps(200); // 1 s: at 3 deg/s the offset reaches the full 3 deg
+  };
+  // A small current at a large needed duty (high speed): nose up, by -sign(drive duty).
+  EXPECT_NEAR(run_for(true, 0.1, 0.9).theta_ref_offset_deg, -p.pushback_deg, 1e-9);
+  EXPECT_NEAR(run_for(true, -0.1, -0.9).theta_ref_offset_deg, p.pushback_deg, 1e-9);
+  // A large current at a small needed duty (standing start): no pushback.
+  EXPECT_EQ(run_for(true, 0.9, 0.3).theta_ref_offset_deg, 0.0);
+  // Duty mode watches the command, whatever the drive field holds.
+  EXPECT_EQ(run_for(false, 0.1, 0.9).theta_ref_offset_deg, 0.0);
+  EXPECT_NEAR(run_for(false, 0.9, 0.1).theta_ref_offset_deg, -p.pushback_deg, 1e-9);
+  // A drive that reports nothing usable: the command is watched.
+  EXPECT_EQ(run_for(true, 0.1, std::numeric_limits<double>::quiet_NaN()).theta_ref_offset_deg, 0.0);
+  // The command itself passes unchanged (the pushback only moves the reference).
+  EXPECT_EQ(run_for(true, 0.1, 0.9).duty, 0.1);
+}
+
+} // namespace
+} // namespace amlfc::core

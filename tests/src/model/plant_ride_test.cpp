@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -224,6 +225,63 @@ TEST(EucPreset, CruiseDutyAndThePushbackSpeed) {
   const double full_kmh = speed_at_duty(0.8, 1) / kKmh;
   EXPECT_NEAR(full_kmh, 42, 1.5);
   EXPECT_LT(speed_at_duty(0.8, 0.2) / kKmh, full_kmh - 4); // 72 V at 20 %: about 37 km/h
+}
+
+} // namespace
+} // namespace amlfc::sim
+
+namespace amlfc::sim {
+namespace {
+
+TEST(PlantRide, TheCurrentModeLinearisationMatchesCentralDifferencesOfThePlant) {
+  const WipParams p = euc_wip_params();
+  const double i_full = p.current_limit_a;
+  const Linear lin = linearise_wip_current(p, i_full);
+  auto f = [&](const PlantState& x, double share) {
+    PlantInput u;
+    u.drive.mode = DriveMode::current;
+    u.drive.current_cmd_a = share * i_full;
+    return wip_derivative(x, u, p);
+  };
+  auto row = [](const PlantState& d) {
+    return std::array<double, 4>{d.theta_rad, d.omega_rps, d.y_m, d.v_mps};
+  };
+  constexpr double h = 1e-6;
+  for (std::size_t j = 0; j < 4; ++j) {
+    std::array<double, 4> xp{}, xm{};
+    xp[j] = h;
+    xm[j] = -h;
+    const auto fp = row(f({xp[0], xp[1], xp[2], xp[3]}, 0)), fm = row(f({xm[0], xm[1], xm[2], xm[3]}, 0));
+    for (std::size_t i = 0; i < 4; ++i)
+      EXPECT_NEAR(lin.a[i][j], (fp[i] - fm[i]) / (2 * h), 1e-6 * (1 + std::abs(lin.a[i][j])))
+          << i << "," << j;
+  }
+  const auto bp = row(f({}, h)), bm = row(f({}, -h));
+  for (std::size_t i = 0; i < 4; ++i)
+    EXPECT_NEAR(lin.b[i], (bp[i] - bm[i]) / (2 * h), 1e-6 * (1 + std::abs(lin.b[i]))) << i;
+  // A positive command drives the wheel forward and pitches the body back (docs/CONVENTIONS.md),
+  // and the pendulum is unstable.
+  EXPECT_GT(lin.b[3], 0);
+  EXPECT_LT(lin.b[1], 0);
+  EXPECT_GT(unstable_pole_rps(lin), 0);
+}
+
+TEST(PlantRide, AForceAtTheAxleEntersTheWheelRowAloneOfTheMassMatrix) {
+  // At upright rest the mass matrix is [a b; b c] with a = M_w + m + J_w/r^2 (no rotor here),
+  // b = m l, c = I + m l^2: a force F at the axle gives y'' = c F / Delta, theta'' = -b F / Delta.
+  const WipParams p = euc_wip_params();
+  const Pendulum pen = combined_pendulum(p);
+  const double a =
+      p.wheel_mass_kg + pen.mass_kg + p.wheel_inertia_kgm2 / (p.wheel_radius_m * p.wheel_radius_m);
+  const double b = pen.mass_kg * pen.com_m, c = pen.inertia_kgm2 + pen.mass_kg * pen.com_m * pen.com_m;
+  const double det = a * c - b * b;
+  PlantInput u;
+  u.wheel_force_n = -1500;
+  const PlantState d = wip_derivative({}, u, p);
+  EXPECT_NEAR(d.v_mps, c * u.wheel_force_n / det, 1e-9);
+  EXPECT_NEAR(d.omega_rps, -b * u.wheel_force_n / det, 1e-9);
+  EXPECT_GT(d.omega_rps, 0); // braking the wheel pitches the rider forward
+  EXPECT_EQ(wip_derivative({}, {}, p).omega_rps, 0.0);
 }
 
 } // namespace
