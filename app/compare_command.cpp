@@ -22,11 +22,12 @@ void add_compare_command(CLI::App& root) {
       "Run every scenario x controller with identical seeds, sensors, drive and outer loop, and\n"
       "print the paper's Table 2 layout: our RMSE [deg] beside the paper's, then fell, settling [s],\n"
       "peak angle [deg], final position error [m], RMS duty and saturated time [s].");
-  cmd->add_option("--scenarios", o->scenarios,
-                  "Comma-separated scenario names or files (default: the five built-in)")
+  cmd->add_option(
+         "--scenarios", o->scenarios,
+         "Comma-separated scenario names or files; the group paper is the five built-in paper scenarios "
+         "(the default), the group ride the ride scenarios (ride/NAME)")
       ->type_name("LIST");
-  cmd->add_option("--controllers", o->controllers,
-                  "Comma-separated: " + sim::controller_names())
+  cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
       ->type_name("LIST")
       ->capture_default_str();
   cmd->add_flag("--json", o->json,
@@ -50,7 +51,7 @@ void add_compare_command(CLI::App& root) {
   cmd->callback([o] {
     if (!o->sweep.empty()) {
       const auto scen = o->scenarios.empty() ? std::vector<std::string>{"balance", "move_forward"}
-                                             : split_list(o->scenarios);
+                                             : sim::expand_scenarios(split_list(o->scenarios));
       std::vector<sim::ControllerKind> ctl;
       for (const auto& name : split_list(o->controllers)) ctl.push_back(sim::parse_controller(name));
       const auto sw = sim::rider_sweep(scen, ctl);
@@ -58,7 +59,8 @@ void add_compare_command(CLI::App& root) {
                   o->json ? (sim::rider_sweep_json(sw) + "\n").c_str() : sim::rider_sweep_text(sw).c_str());
       return;
     }
-    const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split_list(o->scenarios);
+    const auto scenarios =
+        o->scenarios.empty() ? sim::list_scenarios() : sim::expand_scenarios(split_list(o->scenarios));
     std::vector<sim::ControllerKind> controllers;
     for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
     if (scenarios.empty() || controllers.empty())

@@ -40,11 +40,13 @@ void add_report_command(CLI::App& root) {
           ->check(CLI::Range(1, 1000))
           ->capture_default_str()
           ->type_name("N");
-  auto* scen = cmd->add_option("--scenarios", o->scenarios,
-                               "Comma-separated scenario names or files (default: the five built-in)")
-                   ->type_name("LIST");
-  auto* ctl = cmd->add_option("--controllers", o->controllers,
-                              "Comma-separated: " + sim::controller_names())
+  auto* scen =
+      cmd->add_option(
+             "--scenarios", o->scenarios,
+             "Comma-separated scenario names or files; the group paper is the five built-in paper scenarios "
+             "(the default), the group ride the ride scenarios (ride/NAME)")
+          ->type_name("LIST");
+  auto* ctl = cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
                   ->type_name("LIST")
                   ->capture_default_str();
   cmd->add_flag("--no-sweep", o->no_sweep,
@@ -56,7 +58,8 @@ void add_report_command(CLI::App& root) {
       in = report::read_compare_dir(o->from);
       if (o->no_sweep) in.sweep = nullptr;
     } else {
-      const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split_list(o->scenarios);
+      const auto scenarios =
+          o->scenarios.empty() ? sim::list_scenarios() : sim::expand_scenarios(split_list(o->scenarios));
       std::vector<sim::ControllerKind> controllers;
       for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
       if (scenarios.empty() || controllers.empty())

@@ -1,6 +1,7 @@
 #include "sim/compare.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -26,6 +27,33 @@ Metrics mean_metrics(const std::vector<Metrics>& runs) {
   for (double* v : {&m.rmse_deg, &m.settling_s, &m.peak_theta_deg, &m.final_y_error_m, &m.rms_duty,
                     &m.saturated_s, &m.simulated_s})
     *v /= n;
+  m.riding = runs.front().riding;
+  if (m.riding) { // the ride's figures as means too; the cause of the first fall
+    auto fields = [](RideMetrics& r) {
+      return std::array<double*, 13>{&r.max_speed_kmh,
+                                     &r.mean_speed_kmh,
+                                     &r.distance_m,
+                                     &r.peak_duty,
+                                     &r.time_above_pushback_duty_s,
+                                     &r.duty_margin,
+                                     &r.duty_saturated_s,
+                                     &r.peak_current_a,
+                                     &r.energy_wh,
+                                     &r.wh_per_km,
+                                     &r.pitch_rmse_deg,
+                                     &r.pushback_s,
+                                     &r.soc_end};
+    };
+    auto sum = fields(m.ride);
+    for (double* v : sum) *v = 0;
+    for (const auto& r : runs) {
+      RideMetrics x = r.ride;
+      auto add = fields(x);
+      for (std::size_t k = 0; k < sum.size(); ++k) *sum[k] += *add[k];
+      if (m.ride.fall_cause == FallCause::none) m.ride.fall_cause = x.fall_cause;
+    }
+    for (double* v : sum) *v /= n;
+  }
   return m;
 }
 
@@ -75,6 +103,35 @@ std::optional<double> paper_rmse_deg(const std::string& scenario, ControllerKind
   }
   return std::nullopt;
 }
+
+namespace {
+
+/// The riding table (docs/RIDING.md) of the scenarios that ride; empty if none does.
+std::string ride_table(const Comparison& c) {
+  std::string out;
+  char buf[320];
+  for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
+    if (c.mean[i].empty() || !c.mean[i][0].riding) continue;
+    if (out.empty())
+      out = "\nriding: fell (cause) / max, mean speed [km/h] / pitch RMSE [deg] / peak duty [-] / at d_max "
+            "[s] / "
+            "peak current [A] / Wh/km / pushback [s] / state of charge at the end\n\n";
+    for (std::size_t j = 0; j < c.controllers.size(); ++j) {
+      const Metrics& m = c.mean[i][j];
+      const RideMetrics& r = m.ride;
+      std::snprintf(buf, sizeof buf, "%-32s %-9s %-18s %5.1f %5.1f %7.3f %6.3f %6.2f %5.0f %6.1f %5.1f %5s\n",
+                    j == 0 ? c.scenarios[i].c_str() : "", to_string(c.controllers[j]),
+                    m.fell ? (std::string("FELL ") + to_string(r.fall_cause)).c_str() : "no", r.max_speed_kmh,
+                    r.mean_speed_kmh, r.pitch_rmse_deg, r.peak_duty, r.duty_saturated_s, r.peak_current_a,
+                    r.wh_per_km, r.pushback_s,
+                    std::isfinite(r.soc_end) ? std::to_string(r.soc_end).substr(0, 5).c_str() : "-");
+      out += buf;
+    }
+  }
+  return out;
+}
+
+} // namespace
 
 std::string comparison_text(const Comparison& c) {
   std::string out;
@@ -132,6 +189,7 @@ std::string comparison_text(const Comparison& c) {
            m.peak_theta_deg, m.final_y_error_m, m.rms_duty, m.saturated_s);
     }
   }
+  out += ride_table(c);
   return out;
 }
 
@@ -160,9 +218,11 @@ std::string comparison_json(const Comparison& c) {
 RiderSweep rider_sweep(const std::vector<std::string>& scenarios,
                        const std::vector<ControllerKind>& controllers) {
   RiderSweep sw{controllers, {}};
-  const double nominal_height_m = WipParams{}.rider_com_height_m;
   for (const auto& name : scenarios) {
     const Scenario base = load_scenario(name);
+    // The paper's nominal rider (0.90 m), or the ride preset's own (the euc's 1.00 m).
+    const double nominal_height_m =
+        base.riding() ? base.wip.rider_com_height_m : WipParams{}.rider_com_height_m;
     for (double mass : {50.0, 75.0, 100.0, 125.0, 150.0})
       for (double scale : {0.8, 1.0, 1.2}) {
         Scenario s = base;
