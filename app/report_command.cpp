@@ -1,4 +1,5 @@
 // amlfc report: the comparison as one self-contained HTML page.
+#include <array>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -11,6 +12,13 @@
 #include "sim/compare.hpp"
 
 namespace amlfc::app {
+namespace {
+// The page's default: the paper's scenarios and the rides that show the most (the page stays under
+// 5 MB; `--scenarios paper,ride` adds the other three).
+constexpr std::array<const char*, 5> kDefault = {"paper", "ride/cruise_25kmh", "ride/hill_10pct",
+                                                 "ride/low_battery", "ride/overspeed_ignoring_pushback"};
+} // namespace
+
 void add_report_command(CLI::App& root) {
   struct Opts {
     std::string out = "report.html", from, scenarios, controllers = sim::controller_names(",");
@@ -43,8 +51,14 @@ void add_report_command(CLI::App& root) {
   auto* scen =
       cmd->add_option(
              "--scenarios", o->scenarios,
-             "Comma-separated scenario names or files; the group paper is the five built-in paper scenarios "
-             "(the default), the group ride the ride scenarios (ride/NAME)")
+             "Comma-separated scenario names or files; the group paper is the five built-in paper scenarios, "
+             "the group ride the ride scenarios (ride/NAME). Default: paper and four rides, " +
+                 [] {
+                   std::string d;
+                   for (std::size_t k = 1; k < kDefault.size(); ++k)
+                     d += (k > 1 ? ", " : "") + std::string(kDefault[k]);
+                   return d;
+                 }())
           ->type_name("LIST");
   auto* ctl = cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
                   ->type_name("LIST")
@@ -58,8 +72,9 @@ void add_report_command(CLI::App& root) {
       in = report::read_compare_dir(o->from);
       if (o->no_sweep) in.sweep = nullptr;
     } else {
-      const auto scenarios =
-          o->scenarios.empty() ? sim::list_scenarios() : sim::expand_scenarios(split_list(o->scenarios));
+      const auto scenarios = sim::expand_scenarios(
+          o->scenarios.empty() ? std::vector<std::string>(kDefault.begin(), kDefault.end())
+                               : split_list(o->scenarios));
       std::vector<sim::ControllerKind> controllers;
       for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
       if (scenarios.empty() || controllers.empty())

@@ -27,6 +27,24 @@ BENCHMARK_CAPTURE(BM_closed_loop_20s, balance_fuzzy, "balance", sim::ControllerK
 BENCHMARK_CAPTURE(BM_closed_loop_20s, move_forward_amlfc, "move_forward", sim::ControllerKind::amlfc)
     ->Unit(benchmark::kMillisecond);
 
+/// A 60 s ride (docs/RIDING.md): ride/cruise_25kmh stretched to 60 s (the cruise held), with the
+/// rider's lean, the wind, the road, the battery and the current drive in every plant step.
+/// Target: <= 20 ms.
+void BM_ride_60s(benchmark::State& state, sim::ControllerKind kind) {
+  auto s = sim::load_scenario("ride/cruise_25kmh");
+  s.run.duration_s = 60;
+  s.lean.speed_profile = {{0, 0}, {1, 0}, {7, 25}, {60, 25}};
+  for (auto _ : state) {
+    auto r = sim::run(s, kind, false);
+    benchmark::DoNotOptimize(r);
+  }
+  const double plant_steps = s.run.duration_s / s.run.plant_dt_s;
+  state.counters["plant_steps_per_s"] =
+      benchmark::Counter(plant_steps * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_ride_60s, amlfc, sim::ControllerKind::amlfc)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ride_60s, lqg, sim::ControllerKind::lqg)->Unit(benchmark::kMillisecond);
+
 } // namespace
 } // namespace amlfc::bench
 

@@ -370,6 +370,7 @@ sim::ControlReply LinkClient::step(const sim::ControlInput& in, sim::Sample& row
   m.ref_accel_dps2 = static_cast<float>(in.ref_accel_dps2);
   m.y_err_m = static_cast<float>(in.y_err_m);
   m.v_mps = static_cast<float>(in.v_mps);
+  m.drive_duty = static_cast<float>(in.drive_duty);
 
   // Resent with the same seq after a timeout: the target answers a replay with its previous
   // answer and does not step twice.

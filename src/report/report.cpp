@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "report/page.hpp"
 #include "report/svg.hpp"
 
 namespace amlfc::report {
@@ -24,25 +25,6 @@ static_assert(sim::Sample::n_e == sim::Sample::n_de, "both banks take Table 1's 
 const char* const kTerms[sim::Sample::n_e] = {"NB", "NS", "ZO", "PS", "PB"};
 const char* const kSetColors[sim::Sample::n_e] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e"};
 
-/// One colour per controller (Tableau 10), the same in every chart.
-std::string color_of(const std::string& controller) {
-  static const std::map<std::string, std::string> colors = {{"amlfc", "#d62728"}, {"fuzzy", "#1f77b4"},
-                                                            {"pid", "#2ca02c"},   {"pid-tuned", "#17becf"},
-                                                            {"afsmc", "#ff7f0e"}, {"lqg", "#9467bd"}};
-  const auto it = colors.find(controller);
-  return it == colors.end() ? "#7f7f7f" : it->second;
-}
-
-/// Baselines first, AMLFC last: drawn on top of the others.
-std::vector<std::size_t> draw_order(const std::vector<std::string>& controllers) {
-  std::vector<std::size_t> order;
-  for (std::size_t j = 0; j < controllers.size(); ++j)
-    if (controllers[j] != "amlfc") order.push_back(j);
-  for (std::size_t j = 0; j < controllers.size(); ++j)
-    if (controllers[j] == "amlfc") order.push_back(j);
-  return order;
-}
-
 /// The paper's figures of a built-in scenario (docs/SIMULATOR.md), "" for others.
 std::string figures_of(const std::string& scenario) {
   static const std::map<std::string, std::string> figs = {{"balance", "Fig. 13, 18, 19"},
@@ -53,32 +35,6 @@ std::string figures_of(const std::string& scenario) {
   const auto it = figs.find(scenario);
   return it == figs.end() ? "" : " (the paper's " + it->second + ")";
 }
-
-// Tolerant getters: a value of the wrong type reads as missing (NaN, false, the default).
-double num_at(const nlohmann::json& m, const char* key) {
-  return m.is_object() && m.contains(key) && m[key].is_number() ? m[key].get<double>() : kNaN;
-}
-bool bool_at(const nlohmann::json& m, const char* key) {
-  return m.is_object() && m.contains(key) && m[key].is_boolean() && m[key].get<bool>();
-}
-std::string str_at(const nlohmann::json& m, const char* key, const std::string& otherwise) {
-  return m.is_object() && m.contains(key) && m[key].is_string() ? m[key].get<std::string>() : otherwise;
-}
-int seeds_of(const nlohmann::json& comparison) {
-  const double n = num_at(comparison, "seeds");
-  return std::isfinite(n) && n >= 1 ? static_cast<int>(n) : 1;
-}
-
-struct Page {
-  std::string html;
-  nlohmann::json plots = nlohmann::json::array();
-
-  void add(const Plot& p) {
-    const auto prepared = prepare(p);
-    html += to_svg(prepared);
-    plots.push_back(to_json(prepared));
-  }
-};
 
 const char* const kStyle = R"CSS(
 body { font: 14px/1.45 "DejaVu Sans", sans-serif; color: #222; margin: 0 auto; max-width: 1180px; padding: 0 16px 40px; }
@@ -100,19 +56,6 @@ figure { margin: 10px 0 22px; } figcaption { font-weight: 600; margin-bottom: 4p
 .swatch { display: inline-block; width: 18px; height: 3px; vertical-align: middle; margin: 0 4px 0 10px; }
 )CSS";
 
-std::string th(const std::string& text, const char* cls = nullptr) {
-  return std::string("<th") + (cls ? std::string(" class=\"") + cls + "\"" : "") + ">" + escape(text) +
-         "</th>";
-}
-
-/// A table cell that a test can find: data-scenario, data-controller, data-key.
-std::string cell(const std::string& scenario, const std::string& controller, const std::string& key,
-                 const std::string& text, const char* cls = "num") {
-  return "<td class=\"" + std::string(cls) + "\" data-scenario=\"" + escape(scenario) +
-         "\" data-controller=\"" + escape(controller) + "\" data-key=\"" + escape(key) + "\">" +
-         (text.empty() ? "&ndash;" : escape(text)) + "</td>";
-}
-
 void table2(Page& page, const ReportInput& in, nlohmann::json& paper) {
   const nlohmann::json scen =
       in.comparison.contains("scenarios") ? in.comparison["scenarios"] : nlohmann::json::object();
@@ -129,6 +72,7 @@ void table2(Page& page, const ReportInput& in, nlohmann::json& paper) {
   for (std::size_t j = 0; j < in.controllers.size(); ++j) page.html += th("ours") + th("paper");
   page.html += "</tr></thead><tbody>\n";
   for (const auto& s : in.scenarios) {
+    if (rides(in, s)) continue; // the riding section has them
     page.html += "<tr><td class=\"row\">" + escape(s) + "</td>";
     for (const auto& c : in.controllers) {
       const auto& m = scen.contains(s) && scen[s].contains(c) ? scen[s][c] : nlohmann::json();
@@ -157,7 +101,7 @@ void table2(Page& page, const ReportInput& in, nlohmann::json& paper) {
                th("peak |θ| [deg]") + th("final y error [m]") + th("RMS duty [-]") + th("saturated [s]") +
                th("supervisor fault", "row") + "</tr></thead><tbody>\n";
   for (const auto& s : in.scenarios)
-    for (std::size_t j = 0; j < in.controllers.size(); ++j) {
+    for (std::size_t j = 0; j < in.controllers.size() && !rides(in, s); ++j) {
       const auto& c = in.controllers[j];
       const auto& m = scen.contains(s) && scen[s].contains(c) ? scen[s][c] : nlohmann::json();
       const bool fell = bool_at(m, "fell");
@@ -211,6 +155,7 @@ void runs(Page& page, const ReportInput& in) {
   for (std::size_t i = 0; i < in.scenarios.size(); ++i) {
     if (i >= in.samples.size()) break;
     const auto& s = in.scenarios[i];
+    if (rides(in, s)) continue;
     page.html += "<figure class=\"scenario\" id=\"run-" + escape(s) + "\"><figcaption>" + escape(s) +
                  escape(figures_of(s)) + "</figcaption><div class=\"panels\">\n";
     for (const auto& panel : panels) {
@@ -271,7 +216,7 @@ void adaptation(Page& page, const ReportInput& in) {
       "sample (t = 0, the initial sets), solid at the last. Below: the means m and widths v over "
       "time, and the learning rates &beta;<sub>m</sub>, &beta;<sub>v</sub> (Theorem 1).</p>\n";
   for (std::size_t i = 0; i < in.scenarios.size() && i < in.samples.size(); ++i) {
-    if (j >= in.samples[i].size() || in.samples[i][j].empty()) continue;
+    if (j >= in.samples[i].size() || in.samples[i][j].empty() || rides(in, in.scenarios[i])) continue;
     const auto& samples = in.samples[i][j];
     const auto& s = in.scenarios[i];
     const auto& first = samples.front();
@@ -465,6 +410,8 @@ int decimals_of(const std::string& metric) {
       metric == "worst_rmse_deg")
     return 4;
   if (metric == "final_y_error_m" || metric == "rms_duty") return 3;
+  for (const auto& [key, decimals] : ride_decimals())
+    if (metric == key) return decimals;
   return 2; // settling_s, peak_theta_deg, saturated_s
 }
 
@@ -502,15 +449,22 @@ std::string render_html(const ReportInput& in) {
       ". Made by <code>amlfc report</code> (amlfc 0.1.0); the numbers of this page are also in its "
       "<code>&lt;script id=\"data\"&gt;</code> block.</p>\n"
       "<nav><a href=\"#table2\">Table 2</a><a href=\"#runs\">runs</a><a href=\"#adaptation\">AMLFC's "
-      "adaptation</a><a href=\"#sweep\">rider sweep</a></nav></header>\n";
+      "adaptation</a>" +
+      std::string(
+          std::any_of(in.scenarios.begin(), in.scenarios.end(), [&](const auto& n) { return rides(in, n); })
+              ? "<a href=\"#riding\">riding</a>"
+              : "") +
+      "<a href=\"#sweep\">rider sweep</a></nav></header>\n";
   table2(page, in, paper);
   runs(page, in);
   adaptation(page, in);
+  riding(page, in);
   sweep(page, in);
   nlohmann::json decimals = nlohmann::json::object();
   for (const char* k : {"rmse_deg", "paper_rmse_deg", "settling_s", "peak_theta_deg", "final_y_error_m",
                         "rms_duty", "saturated_s", "mean_rmse_deg", "worst_rmse_deg"})
     decimals[k] = decimals_of(k);
+  for (const auto& [key, d] : ride_decimals()) decimals[key] = d;
   const nlohmann::json data = {{"generator", "amlfc 0.1.0 report"},
                                {"source", in.source},
                                {"seeds", seeds},

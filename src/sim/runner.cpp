@@ -351,6 +351,22 @@ const char* to_string(FallCause c) {
   return "?";
 }
 
+std::vector<NamedValue> ride_values(const RideMetrics& r) {
+  return {{"max_speed_kmh", r.max_speed_kmh},
+          {"mean_speed_kmh", r.mean_speed_kmh},
+          {"distance_m", r.distance_m},
+          {"peak_duty", r.peak_duty},
+          {"time_above_pushback_duty_s", r.time_above_pushback_duty_s},
+          {"duty_margin", r.duty_margin},
+          {"duty_saturated_s", r.duty_saturated_s},
+          {"peak_current_a", r.peak_current_a},
+          {"energy_wh", r.energy_wh},
+          {"wh_per_km", r.wh_per_km},
+          {"pitch_rmse_deg", r.pitch_rmse_deg},
+          {"pushback_s", r.pushback_s},
+          {"soc_end", r.soc_end}};
+}
+
 LocalChain::LocalChain(const ChainSetup& setup) {
   const auto r = setup.lqg ? chain_.configure(setup.config, *setup.lqg) : chain_.configure(setup.config);
   if (r != core::ChainResult::ok)
@@ -461,21 +477,8 @@ std::string to_json(const RunResult& r) {
                       {"final_state", core::to_string(m.final_state)},
                       {"simulated_s", m.simulated_s}};
   if (m.riding) { // docs/RIDING.md, "Ride metrics"
-    const RideMetrics& d = m.ride;
-    j.update({{"max_speed_kmh", finite_or_null(d.max_speed_kmh)},
-              {"mean_speed_kmh", finite_or_null(d.mean_speed_kmh)},
-              {"distance_m", finite_or_null(d.distance_m)},
-              {"peak_duty", finite_or_null(d.peak_duty)},
-              {"time_above_pushback_duty_s", finite_or_null(d.time_above_pushback_duty_s)},
-              {"duty_margin", finite_or_null(d.duty_margin)},
-              {"duty_saturated_s", finite_or_null(d.duty_saturated_s)},
-              {"peak_current_a", finite_or_null(d.peak_current_a)},
-              {"energy_wh", finite_or_null(d.energy_wh)},
-              {"wh_per_km", finite_or_null(d.wh_per_km)},
-              {"pitch_rmse_deg", finite_or_null(d.pitch_rmse_deg)},
-              {"pushback_s", finite_or_null(d.pushback_s)},
-              {"soc_end", finite_or_null(d.soc_end)},
-              {"fall_cause", to_string(d.fall_cause)}});
+    for (const auto& v : ride_values(m.ride)) j[v.name] = finite_or_null(v.value);
+    j["fall_cause"] = to_string(m.ride.fall_cause);
   }
   return j.dump();
 }

@@ -60,6 +60,13 @@ struct RideMetrics {
   double soc_end = std::numeric_limits<double>::quiet_NaN(); // NaN without a battery
   FallCause fall_cause = FallCause::none;
 };
+/// The ride's numbers by their JSON names, in the order run --json and sweep rows print them
+/// (fall_cause, a name, comes after them).
+struct NamedValue {
+  const char* name;
+  double value;
+};
+std::vector<NamedValue> ride_values(const RideMetrics& r);
 
 struct Metrics {
   double rmse_deg = 0;        // eq. 23 over the first rmse_samples control samples, true angle error

@@ -18,15 +18,20 @@ using Json = nlohmann::ordered_json;
 
 Json metrics_json(const Metrics& m) {
   auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
-  return Json{{"rmse_deg", num(m.rmse_deg)},
-              {"fell", m.fell},
-              {"settling_s", num(m.settling_s)},
-              {"peak_theta_deg", num(m.peak_theta_deg)},
-              {"final_y_error_m", num(m.final_y_error_m)},
-              {"rms_duty", num(m.rms_duty)},
-              {"saturated_s", num(m.saturated_s)},
-              {"invalid_outputs", m.invalid_outputs},
-              {"simulated_s", num(m.simulated_s)}};
+  Json j{{"rmse_deg", num(m.rmse_deg)},
+         {"fell", m.fell},
+         {"settling_s", num(m.settling_s)},
+         {"peak_theta_deg", num(m.peak_theta_deg)},
+         {"final_y_error_m", num(m.final_y_error_m)},
+         {"rms_duty", num(m.rms_duty)},
+         {"saturated_s", num(m.saturated_s)},
+         {"invalid_outputs", m.invalid_outputs},
+         {"simulated_s", num(m.simulated_s)}};
+  if (m.riding) { // the ride's figures, as run --json has them (docs/RIDING.md)
+    for (const auto& v : ride_values(m.ride)) j[v.name] = num(v.value);
+    j["fall_cause"] = to_string(m.ride.fall_cause);
+  }
+  return j;
 }
 
 } // namespace

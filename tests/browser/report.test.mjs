@@ -91,6 +91,7 @@ try {
           length: p.getTotalLength(),
         })),
         falls: svg.querySelectorAll('path.fell').length,
+        references: svg.querySelectorAll('path.ref').length,
         xticks: [...svg.querySelectorAll('text.xtick')].map((t) => t.textContent),
         yticks: [...svg.querySelectorAll('text.ytick')].map((t) => t.textContent),
         xlabel: svg.querySelector('text.xlabel')?.textContent ?? '',
@@ -182,8 +183,9 @@ try {
       const oy = Math.min(a.y + a.h, b.y + b.h) - Math.max(a.y, b.y);
       if (ox > 0.5 && oy > 0.5) check(false, `charts ${svgs[i].id} and ${svgs[j].id} overlap`);
     }
-  // The runs: four panels per scenario, one line per controller.
-  for (const sc of data.scenarios)
+  // The runs: four panels per paper scenario (rides have the riding section), one line per controller.
+  const isRide = (sc) => data.comparison.scenarios[sc]?.[data.controllers[0]]?.max_speed_kmh !== undefined;
+  for (const sc of data.scenarios.filter((x) => !isRide(x)))
     for (const key of ['theta', 'rate', 'y', 'v']) {
       const p = byId.get(`run-${sc}-${key}`);
       check(p && p.series.length === data.controllers.length, `run-${sc}-${key}: one line per controller`);
@@ -191,6 +193,19 @@ try {
   if (data.controllers.includes('amlfc'))
     for (const key of ['e', 'de'])
       check(byId.get(`mf-balance-${key}`)?.series.length === 10, `mf-balance-${key}: 5 sets before and 5 after`);
+
+  // ---- Riding: each ride's six panels, the duty panel with its pushback and limit lines ---------
+  const rides = data.scenarios.filter(isRide);
+  check(rides.length > 0, 'the page has rides');
+  for (const sc of rides) {
+    for (const key of ['speed', 'duty', 'pitch', 'lean', 'current', 'battery'])
+      check(byId.get(`ride-${sc}-${key}`)?.series.length === data.controllers.length, `ride-${sc}-${key}: every controller`);
+    const duty = svgs.find((s) => s.id === `ride-${sc}-duty`);
+    check(duty !== undefined && duty.references === 2, `ride-${sc}-duty draws the pushback and d_max lines`);
+  }
+  const overspeed = 'ride/overspeed_ignoring_pushback';
+  if (rides.includes(overspeed) && data.controllers.includes('amlfc'))
+    check(data.comparison.scenarios[overspeed].amlfc.fall_cause === 'duty_limit', 'the ignoring rider nosedives at the duty limit');
 
   // ---- Tables: every cell equals the JSON ---------------------------------------------------
   const cells = await page.evaluate(() =>
@@ -211,14 +226,15 @@ try {
     else want = data.comparison.scenarios[c.scenario]?.[c.controller]?.[c.key];
     const where = `cell ${c.scenario}/${c.controller}/${c.key} "${c.text}"`;
     cellsChecked++;
-    if (c.key === 'rmse_deg') rmseCells.add(`${c.scenario}/${c.controller}`);
+    // A ride's RMSE is its pitch RMSE, in the riding table (docs/RIDING.md).
+    if (c.key === 'rmse_deg' || c.key === 'pitch_rmse_deg') rmseCells.add(`${c.scenario}/${c.controller}`);
     if (c.key === 'paper_rmse_deg') {
       check(c.paper, `${where} is marked as the paper's`);
       const oracle = PAPER[c.scenario]?.[c.controller] ?? null;
       check(want === oracle, `${where}: the JSON's paper value ${want} is the paper's ${oracle}`);
     }
     if (c.key === 'fell') check(c.text === (want ? 'FELL' : 'no'), `${where} is ${want}`);
-    else if (c.key === 'fault') check(c.text === want, `${where} is ${want}`);
+    else if (c.key === 'fault' || c.key === 'fall_cause') check(c.text === want, `${where} is ${want}`);
     else if (want === null || want === undefined) check(c.text === '\u2013', `${where} is a dash`);
     else if (c.key === 'falls') check(Number(c.text) === want, `${where} is ${want}`);
     else {

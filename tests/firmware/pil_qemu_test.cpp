@@ -106,6 +106,26 @@ TEST(Pil, BalanceForTwentySecondsMatchesTheHostFloatRun) {
               wall);
 }
 
+TEST(Pil, ARideTo25KmhRunsTheCurrentDriveOnTheTargetAndMatchesTheHostFloatRun) {
+  REQUIRE_TARGET();
+  // docs/RIDING.md: the euc in current mode, its duty pushback watching the drive's needed duty,
+  // which the samples carry; 12 s reach 25 km/h and cruise.
+  auto s = sim::load_scenario("ride/cruise_25kmh");
+  s.run.duration_s = 12;
+  s.run.rmse_samples = 2400;
+  PilOptions o;
+  o.qemu = options();
+  const PilResult r = run_pil(s, sim::ControllerKind::amlfc, o);
+  EXPECT_FALSE(r.pil.metrics.fell);
+  ASSERT_TRUE(r.pil.metrics.riding);
+  EXPECT_GE(r.pil.metrics.ride.max_speed_kmh, 24.0);
+  EXPECT_LE(r.pil.metrics.ride.peak_duty, 0.85);
+  EXPECT_LE(r.vs_float.delta_rmse_deg, 1e-3) << "the bound of docs/FIRMWARE.md";
+  EXPECT_LE(r.vs_float.max_delta_duty, 2.0 / 255) << "at most a PWM step or two apart";
+  EXPECT_EQ(r.qemu_exit, 0);
+  EXPECT_EQ(r.target_stats.bad_crc + r.target_stats.bad_header + r.target_stats.lost, 0u);
+}
+
 TEST(Pil, TheSupervisorOnTheTargetLatchesANanBurstAndStopsTheMotor) {
   REQUIRE_TARGET();
   auto s = sim::load_scenario("faults/inclinometer_nan_burst"); // NaN for 50 ms at 5 s

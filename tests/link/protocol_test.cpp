@@ -328,7 +328,7 @@ TEST(Protocol, EveryTypeHasOneLengthThatFitsTheLengthByte) {
     const int n = payload_length(static_cast<std::uint8_t>(type));
     EXPECT_LE(n, static_cast<int>(kMaxPayload)) << type;
   }
-  EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::sample)), 25);
+  EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::sample)), 29); // 2+2+1 + 6 floats
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::lqg_block)), 109);
   EXPECT_EQ(payload_length(0x7F), -1);
 }

@@ -28,7 +28,7 @@ inline ConfigMsg to_config(const core::ChainConfig<float>& c, const LinkSetup& l
   m.controller = static_cast<std::uint8_t>(c.controller);
   m.flags = static_cast<std::uint8_t>((c.amlfc.paper_literal ? kPaperLiteral : 0) |
                                       (c.amlfc.path == core::Path::active_cell ? kActiveCell : 0) |
-                                      (c.engaged ? kEngaged : 0));
+                                      (c.engaged ? kEngaged : 0) | (c.current_mode ? kCurrentMode : 0));
   m.link_timeout_ms = l.link_timeout_ms;
   m.control_period_s = c.control_period_s;
   m.tilt_lo_deg = l.tilt.lo;
@@ -74,15 +74,20 @@ inline core::ChainConfig<float> chain_config(const ConfigMsg& m) {
   c.control_period_s = m.control_period_s;
   c.supervisor = m.supervisor;
   c.engaged = (m.flags & kEngaged) != 0;
+  c.current_mode = (m.flags & kCurrentMode) != 0;
   return c;
 }
 
 /// The link's part of a message.
 inline LinkSetup link_setup(const ConfigMsg& m) {
-  return {{m.tilt_lo_deg, m.tilt_hi_deg, m.tilt_bits}, {m.gyro_lo_dps, m.gyro_hi_dps, m.gyro_bits}, m.link_timeout_ms};
+  return {{m.tilt_lo_deg, m.tilt_hi_deg, m.tilt_bits},
+          {m.gyro_lo_dps, m.gyro_hi_dps, m.gyro_bits},
+          m.link_timeout_ms};
 }
 
-inline bool valid(const LinkSetup& l) { return core::valid(l.tilt) && core::valid(l.gyro) && l.link_timeout_ms > 0; }
+inline bool valid(const LinkSetup& l) {
+  return core::valid(l.tilt) && core::valid(l.gyro) && l.link_timeout_ms > 0;
+}
 
 /// What of a chain's configuration the message cannot carry and the configured controller uses
 /// (the target would run its defaults instead), or nullptr if the target runs the chain as it is.

@@ -35,7 +35,7 @@ inline constexpr std::uint8_t kSync0 = 0xA5;
 inline constexpr std::uint8_t kSync1 = 0x5A;
 /// 2: the safety supervisor runs on the target (its thresholds in ConfigMsg, the footpad in
 /// SampleMsg, its state, fault and pushback offset in TelemetryMsg).
-inline constexpr std::uint8_t kVersion = 2;
+inline constexpr std::uint8_t kVersion = 3;    // 3: the current drive (kCurrentMode, SampleMsg::drive_duty)
 inline constexpr std::size_t kHeaderBytes = 7; // sync0 sync1 version type length seq(2)
 inline constexpr std::size_t kCrcBytes = 2;
 
@@ -187,6 +187,9 @@ inline constexpr std::uint8_t kRiderPresent = 0x04;
 inline constexpr std::uint8_t kPaperLiteral = 0x01;
 inline constexpr std::uint8_t kActiveCell = 0x02;
 inline constexpr std::uint8_t kEngaged = 0x04;
+/// The chain commands a share of the drive's full current, and its duty pushback watches the duty
+/// the drive reports (core::ChainConfig::current_mode, docs/RIDING.md).
+inline constexpr std::uint8_t kCurrentMode = 0x08;
 
 struct HelloMsg {
   static constexpr FrameType type = FrameType::hello;
@@ -205,7 +208,7 @@ struct HelloMsg {
 struct ConfigMsg {
   static constexpr FrameType type = FrameType::config;
   std::uint8_t controller = static_cast<std::uint8_t>(ControllerId::amlfc);
-  std::uint8_t flags = kEngaged;             // kPaperLiteral, kActiveCell, kEngaged
+  std::uint8_t flags = kEngaged;             // kPaperLiteral, kActiveCell, kEngaged, kCurrentMode
   std::uint16_t link_timeout_ms = 100;       // no valid sample for this long: motor off
   float control_period_s = 0.005f;           // Ts: the PID's integral, AFSMC's adaptation
   float tilt_lo_deg = -45, tilt_hi_deg = 45; // inclinometer ADC range [lo, hi)
@@ -260,6 +263,7 @@ struct SampleMsg {
   float ref_accel_dps2 = 0; // theta''_ref
   float y_err_m = 0;        // y - y_target
   float v_mps = 0;          // y'
+  float drive_duty = 0;     // current mode: the duty the drive needed for its current (signed)
   template <typename S, typename V> static constexpr void visit(S& s, V& v) {
     v(s.tilt_counts);
     v(s.gyro_counts);
@@ -269,6 +273,7 @@ struct SampleMsg {
     v(s.ref_accel_dps2);
     v(s.y_err_m);
     v(s.v_mps);
+    v(s.drive_duty);
   }
 };
 

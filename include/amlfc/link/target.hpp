@@ -95,6 +95,7 @@ public:
     ci.ref_rate_dps = T(in.ref_rate_dps);
     ci.y_err_m = T(in.y_err_m);
     ci.v_mps = T(in.v_mps);
+    ci.drive_duty = T(in.drive_duty);
     ci.rider_present = (in.flags & kRiderPresent) != 0;
     ci.late = late;
     // The period is the configured one: the step runs once per control instant (in a

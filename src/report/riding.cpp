@@ -1,0 +1,141 @@
+// The report's riding section (docs/RIDING.md, docs/REPORT.md): the ride table and each ride's
+// speed, duty, pitch, lean, current and battery voltage over time.
+#include <cmath>
+#include <string>
+
+#include "report/page.hpp"
+
+namespace amlfc::report {
+namespace {
+
+constexpr std::size_t kRidePoints = 200; // a ride's overview (minima and maxima survive decimation)
+
+/// The supervisor's default pushback duty and the current drive's d_max: the lines on the duty panel.
+constexpr double kPushbackDuty = 0.8, kDutyLimit = 0.95;
+
+struct Column {
+  const char* key;
+  const char* head;
+  int decimals;
+};
+constexpr Column kColumns[] = {
+    {"max_speed_kmh", "max speed [km/h]", 1},  {"mean_speed_kmh", "mean speed [km/h]", 1},
+    {"distance_m", "distance [m]", 0},         {"pitch_rmse_deg", "pitch RMSE [deg]", 3},
+    {"peak_duty", "peak duty [-]", 3},         {"duty_saturated_s", "at d_max [s]", 2},
+    {"peak_current_a", "peak current [A]", 0}, {"wh_per_km", "energy [Wh/km]", 1},
+    {"pushback_s", "pushback [s]", 1},         {"soc_end", "charge at the end [-]", 3},
+};
+
+Series line(const std::string& name, const std::string& color, const std::vector<sim::Sample>& samples,
+            double (*pick)(const sim::Sample&)) {
+  Series s{name, color, "", name == "amlfc" ? 1.8 : 1.2, {}, {}, false, true};
+  for (const auto& row : samples) {
+    s.x.push_back(row.t_s);
+    s.y.push_back(pick(row));
+  }
+  return s;
+}
+
+Series level(const char* name, double y, double t_end) {
+  Series s{name, "#888", "5 4", 1.2, {0, t_end}, {y, y}, false, true};
+  return s;
+}
+
+void table(Page& page, const ReportInput& in) {
+  const nlohmann::json& scen = in.comparison["scenarios"];
+  page.html += "<table class=\"metrics ride\"><thead><tr>" + th("scenario", "row") + th("controller", "row") +
+               th("fell") + th("fall cause", "row");
+  for (const auto& c : kColumns) page.html += th(c.head);
+  page.html += "</tr></thead><tbody>\n";
+  for (const auto& s : in.scenarios) {
+    if (!rides(in, s)) continue;
+    for (std::size_t j = 0; j < in.controllers.size(); ++j) {
+      const auto& c = in.controllers[j];
+      const auto& m = scen.contains(s) && scen[s].contains(c) ? scen[s][c] : nlohmann::json();
+      const bool fell = bool_at(m, "fell");
+      page.html += "<tr class=\"" + std::string(fell ? "fell" : "") + (j == 0 ? " first" : "") +
+                   "\"><td class=\"row\">" + (j == 0 ? escape(s) : "") + "</td><td class=\"row\">" +
+                   escape(c) + "</td>" + cell(s, c, "fell", fell ? "FELL" : "no", fell ? "fell" : "num") +
+                   cell(s, c, "fall_cause", str_at(m, "fall_cause", "none"), "row");
+      for (const auto& col : kColumns)
+        page.html += cell(s, c, col.key, fixed(num_at(m, col.key), col.decimals));
+      page.html += "</tr>\n";
+    }
+  }
+  page.html += "</tbody></table>\n";
+}
+
+} // namespace
+
+std::vector<std::pair<std::string, int>> ride_decimals() {
+  std::vector<std::pair<std::string, int>> out;
+  for (const auto& c : kColumns) out.emplace_back(c.key, c.decimals);
+  return out;
+}
+
+bool rides(const ReportInput& in, const std::string& scenario) {
+  if (!in.comparison.contains("scenarios") || !in.comparison["scenarios"].contains(scenario)) return false;
+  for (const auto& [controller, m] : in.comparison["scenarios"][scenario].items())
+    if (m.is_object() && m.contains("max_speed_kmh")) return true;
+  return false;
+}
+
+void riding(Page& page, const ReportInput& in) {
+  bool any = false;
+  for (const auto& s : in.scenarios) any = any || rides(in, s);
+  if (!any) return;
+  page.html +=
+      "<section id=\"riding\"><h2>Riding at speed</h2>\n<p class=\"note\">The ride scenarios "
+      "(docs/RIDING.md): a rider who leans to follow a speed profile, current drive within the "
+      "voltage headroom, the battery, road and air. Pitch RMSE: platform pitch against "
+      "&theta;<sub>ref</sub> with its pushback, over the whole ride. Peak duty: the largest the drive "
+      "needed (above d<sub>max</sub> = 0.95 it could not be given); at d<sub>max</sub>: time out of "
+      "headroom. A fall's cause: <i>duty_limit</i> within 1 s of running out of headroom (a nosedive), "
+      "else <i>current_limit</i>, else <i>overturn</i>.</p>\n";
+  table(page, in);
+  struct Panel {
+    const char* key;
+    const char* title;
+    const char* y_label;
+    double (*pick)(const sim::Sample&);
+  };
+  const Panel panels[] = {
+      {"speed", "speed", "speed [km/h]", [](const sim::Sample& r) { return r.speed_kmh; }},
+      {"duty", "duty the drive needs", "duty [-]", [](const sim::Sample& r) { return r.duty_needed; }},
+      {"pitch", "platform pitch θ", "θ [deg]", [](const sim::Sample& r) { return r.theta_deg; }},
+      {"lean", "rider's lean φ", "φ [deg]", [](const sim::Sample& r) { return r.lean_deg; }},
+      {"current", "motor current", "current [A]", [](const sim::Sample& r) { return r.current_a; }},
+      {"battery", "battery voltage", "voltage [V]", [](const sim::Sample& r) { return r.battery_v; }},
+  };
+  const auto order = draw_order(in.controllers);
+  for (std::size_t i = 0; i < in.scenarios.size() && i < in.samples.size(); ++i) {
+    const auto& s = in.scenarios[i];
+    if (!rides(in, s) || in.samples[i].empty()) continue;
+    double t_end = 0;
+    for (const auto& run : in.samples[i])
+      if (!run.empty()) t_end = std::max(t_end, run.back().t_s);
+    page.html += "<figure class=\"ride\" id=\"ride-" + escape(s) + "\"><figcaption>" + escape(s) +
+                 "</figcaption><div class=\"panels\">\n";
+    for (const auto& panel : panels) {
+      Plot p;
+      p.max_points = kRidePoints;
+      p.id = "ride-" + s + "-" + panel.key;
+      p.title = s + ": " + panel.title;
+      p.x_label = "time [s]";
+      p.y_label = panel.y_label;
+      for (auto j : order)
+        if (j < in.samples[i].size())
+          p.series.push_back(
+              line(in.controllers[j], color_of(in.controllers[j]), in.samples[i][j], panel.pick));
+      if (std::string(panel.key) == "duty") {
+        p.references.push_back(level("pushback duty 0.8", kPushbackDuty, t_end));
+        p.references.push_back(level("d_max 0.95", kDutyLimit, t_end));
+      }
+      page.add(p);
+    }
+    page.html += "</div></figure>\n";
+  }
+  page.html += "</section>\n";
+}
+
+} // namespace amlfc::report
