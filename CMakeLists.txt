@@ -41,16 +41,21 @@ find_package(Threads REQUIRED) # amlfc sweep runs on threads
 # Google Highway (libhwy-dev): the host's vector inference, src/fis/fis_simd.cpp, compiled for
 # every x86 instruction set and chosen at run time. The core never includes it.
 find_package(hwy REQUIRED)
+# fuzzylite (libfuzzylite-dev): evaluates a user's fis: controller (src/fisext) and is the oracle of
+# the tests and the benchmarks. cmake/Findfuzzylite.cmake makes its imported target.
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(fuzzylite REQUIRED)
 include(cmake/amlfc_library.cmake)
 include(cmake/embed_toml.cmake)
 
 amlfc_add_library(io) # the error type of bad input (file, line, what) and file helpers
 amlfc_add_library(fis PUBLIC amlfc::core PRIVATE hwy::hwy) # .fis/.fll files; Highway for the batch path
+amlfc_add_library(fisext PUBLIC amlfc::io PRIVATE fuzzylite::fuzzylite) # any 2-input system, by fuzzylite
 amlfc_add_library(model PUBLIC amlfc::core PRIVATE Eigen3::Eigen) # the twin: plant, sensors
 amlfc_add_library(design PUBLIC amlfc::model Eigen3::Eigen nlohmann_json::nlohmann_json) # LQR, LQG
 # Scenarios, the runner and what runs it; io is PUBLIC because its errors are sim's.
 amlfc_add_library(sim PUBLIC amlfc::design amlfc::io
-                      PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+                      PRIVATE amlfc::fisext tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
 # scenarios/*.toml, scenarios/faults/*.toml and tuning/*.toml, compiled in so that `--scenario
 # NAME`, `amlfc faults` and `pid-tuned` need no file at run time.
 amlfc_embed_toml(amlfc_sim scenarios scenarios)
@@ -92,10 +97,6 @@ endif()
 # `amlfc pil` finds the image here unless told otherwise (--image, $AMLFC_FIRMWARE).
 target_compile_definitions(amlfc PRIVATE AMLFC_FIRMWARE_IMAGE="${AMLFC_FIRMWARE_IMAGE}")
 
-# fuzzylite (Debian libfuzzylite-dev) is the oracle of the tests and the benchmarks only.
-find_path(FUZZYLITE_INCLUDE_DIR fl/Headers.h)
-find_library(FUZZYLITE_LIBRARY NAMES fuzzylite)
-
 if(AMLFC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -118,7 +119,7 @@ configure_package_config_file(cmake/amlfcConfig.cmake.in ${CMAKE_CURRENT_BINARY_
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/amlfcConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/amlfcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/amlfcConfigVersion.cmake
-        DESTINATION ${AMLFC_CMAKE_DIR})
+              cmake/Findfuzzylite.cmake DESTINATION ${AMLFC_CMAKE_DIR})
 
 set(CPACK_PACKAGE_NAME amlfc)
 set(CPACK_PACKAGE_VENDOR "amlfc developers")
@@ -131,5 +132,5 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 # Depends: what the binary links (libc, libstdc++, toml++), found by dpkg-shlibdeps. The headers
 # of find_package(amlfc) also need the -dev packages find_dependency() looks for.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libtomlplusplus-dev, libeigen3-dev, nlohmann-json3-dev")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libtomlplusplus-dev, libeigen3-dev, nlohmann-json3-dev, libfuzzylite-dev")
 include(CPack)

@@ -25,8 +25,7 @@ void add_compare_command(CLI::App& root) {
   cmd->add_option("--scenarios", o->scenarios,
                   "Comma-separated scenario names or files (default: the five built-in)")
       ->type_name("LIST");
-  cmd->add_option("--controllers", o->controllers,
-                  "Comma-separated: " + sim::controller_names())
+  cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
       ->type_name("LIST")
       ->capture_default_str();
   cmd->add_flag("--json", o->json,
@@ -51,7 +50,7 @@ void add_compare_command(CLI::App& root) {
     if (!o->sweep.empty()) {
       const auto scen = o->scenarios.empty() ? std::vector<std::string>{"balance", "move_forward"}
                                              : split_list(o->scenarios);
-      std::vector<sim::ControllerKind> ctl;
+      std::vector<sim::ControllerChoice> ctl;
       for (const auto& name : split_list(o->controllers)) ctl.push_back(sim::parse_controller(name));
       const auto sw = sim::rider_sweep(scen, ctl);
       std::printf("%s",
@@ -59,7 +58,7 @@ void add_compare_command(CLI::App& root) {
       return;
     }
     const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split_list(o->scenarios);
-    std::vector<sim::ControllerKind> controllers;
+    std::vector<sim::ControllerChoice> controllers;
     for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
     if (scenarios.empty() || controllers.empty())
       throw io::InputError("amlfc compare", 0, "give at least one scenario and one controller");

@@ -30,8 +30,7 @@ void add_faults_command(CLI::App& root) {
   cmd->add_option("scenarios", o->files,
                   "Scenario files with an [expect] section (default: the built-in faults)")
       ->type_name("FILE...");
-  cmd->add_option("--controller", o->controller, controller_help())
-      ->capture_default_str();
+  cmd->add_option("--controller", o->controller, controller_help())->capture_default_str();
   cmd->add_flag("--json", o->json,
                 "Print {\"controller\": ..., \"faults\": [{...}, ...]} instead of the table");
   cmd->add_flag("--pil", o->pil,
@@ -41,8 +40,13 @@ void add_faults_command(CLI::App& root) {
     const auto kind = sim::parse_controller(o->controller);
     sim::FaultRunner runner;
     if (o->pil) {
-      runner = [o](const sim::Scenario& s, sim::ControllerKind k) {
-        return pil::run_on_target(s, k, o->target, true);
+      if (kind.kind == sim::ControllerKind::fis)
+        throw io::InputError("--controller", 0,
+                             "'" + o->controller +
+                                 "' runs on the host only: the serial link carries the built-in "
+                                 "controllers, not a U computed outside the chain (use amlfc run)");
+      runner = [o](const sim::Scenario& s, const sim::ControllerChoice& k) {
+        return pil::run_on_target(s, k.kind, o->target, true);
       };
     }
     const auto rows = sim::run_faults(o->files.empty() ? sim::list_faults() : o->files, kind, runner);

@@ -172,9 +172,7 @@ void add_pil_command(CLI::App& root) {
   cmd->add_option("--scenario", o->scenario, "A built-in scenario name or a .toml file")
       ->type_name("NAME|FILE")
       ->capture_default_str();
-  cmd->add_option("--controller", o->controller, controller_help())
-      ->type_name("NAME")
-      ->capture_default_str();
+  cmd->add_option("--controller", o->controller, controller_help())->type_name("NAME")->capture_default_str();
   cmd->add_option("--set", o->sets, "Override a scenario key (repeatable), as for `amlfc run`")
       ->type_name("KEY=VALUE");
   cmd->add_option("--out", o->out, "Write the PIL run's CSV (the columns of `amlfc run`)")->type_name("FILE");
@@ -186,13 +184,18 @@ void add_pil_command(CLI::App& root) {
   add_target_options(cmd, o->target);
   cmd->callback([o] {
     const auto kind = sim::parse_controller(o->controller);
+    if (kind.kind == sim::ControllerKind::fis)
+      throw io::InputError("--controller", 0,
+                           "'" + o->controller +
+                               "' runs on the host only: the serial link carries the built-in "
+                               "controllers, not a U computed outside the chain (use amlfc run)");
     auto scenario = sim::load_scenario(o->scenario);
     for (const auto& s : o->sets) sim::apply_override(scenario, s);
     if (o->report) {
       print_report(o->target.qemu.image, scenario, o->target);
       return;
     }
-    const pil::PilResult r = pil::run_pil(scenario, kind, o->target);
+    const pil::PilResult r = pil::run_pil(scenario, kind.kind, o->target);
     if (!o->out.empty()) io::write_atomic(o->out, sim::to_csv(r.pil));
     if (o->json) {
       auto j = nlohmann::json::parse(sim::to_json(r.pil));

@@ -43,8 +43,7 @@ void add_report_command(CLI::App& root) {
   auto* scen = cmd->add_option("--scenarios", o->scenarios,
                                "Comma-separated scenario names or files (default: the five built-in)")
                    ->type_name("LIST");
-  auto* ctl = cmd->add_option("--controllers", o->controllers,
-                              "Comma-separated: " + sim::controller_names())
+  auto* ctl = cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
                   ->type_name("LIST")
                   ->capture_default_str();
   cmd->add_flag("--no-sweep", o->no_sweep,
@@ -57,7 +56,7 @@ void add_report_command(CLI::App& root) {
       if (o->no_sweep) in.sweep = nullptr;
     } else {
       const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split_list(o->scenarios);
-      std::vector<sim::ControllerKind> controllers;
+      std::vector<sim::ControllerChoice> controllers;
       for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
       if (scenarios.empty() || controllers.empty())
         throw io::InputError("amlfc report", 0, "give at least one scenario and one controller");

@@ -135,7 +135,7 @@ void table2(Page& page, const ReportInput& in, nlohmann::json& paper) {
       page.html += cell(s, c, "rmse_deg", fixed(num_at(m, "rmse_deg"), 4));
       std::optional<double> p;
       try {
-        p = sim::paper_rmse_deg(s, sim::parse_controller(c));
+        p = sim::paper_rmse_deg(s, sim::parse_controller(c).kind);
       } catch (const std::exception&) {
         p = std::nullopt; // a controller the paper does not know
       }

@@ -29,8 +29,8 @@ Metrics mean_metrics(const std::vector<Metrics>& runs) {
   return m;
 }
 
-Comparison compare(const std::vector<std::string>& scenarios, const std::vector<ControllerKind>& controllers,
-                   bool record, int seeds) {
+Comparison compare(const std::vector<std::string>& scenarios,
+                   const std::vector<ControllerChoice>& controllers, bool record, int seeds) {
   Comparison c{scenarios, controllers, {}, std::max(1, seeds), {}, {}};
   for (const auto& name : scenarios) {
     const Scenario s = load_scenario(name); // the same seed, sensors, drive and outer loop for all
@@ -70,7 +70,8 @@ std::optional<double> paper_rmse_deg(const std::string& scenario, ControllerKind
     case ControllerKind::pid: return r.pid;
     case ControllerKind::afsmc: return r.afsmc;
     case ControllerKind::pid_tuned:
-    case ControllerKind::lqg: return std::nullopt; // not in the paper
+    case ControllerKind::lqg:
+    case ControllerKind::fis: return std::nullopt; // not in the paper
     }
   }
   return std::nullopt;
@@ -88,13 +89,13 @@ std::string comparison_text(const Comparison& c) {
     line("ours: mean over %d seeds per cell (the scenario's seed and the next ones)\n", c.seeds);
   out += "\n";
   line("%-22s", "scenario");
-  for (auto k : c.controllers) line(" %9s %7s", to_string(k), "paper");
+  for (auto k : c.controllers) line(" %9s %7s", to_string(k).c_str(), "paper");
   out += "\n";
   for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
     line("%-22s", c.scenarios[i].c_str());
     for (std::size_t j = 0; j < c.controllers.size(); ++j) {
       const auto& m = c.mean[i][j];
-      const auto paper = paper_rmse_deg(c.scenarios[i], c.controllers[j]);
+      const auto paper = paper_rmse_deg(c.scenarios[i], c.controllers[j].kind);
       line(" %9.4f", m.rmse_deg);
       if (paper)
         line(" %7.4f", *paper);
@@ -117,8 +118,8 @@ std::string comparison_text(const Comparison& c) {
           falls += r.fell;
         }
         line("%-22s %-9s %7.4f %7.4f %7.4f %3d/%d\n", j == 0 ? c.scenarios[i].c_str() : "",
-             to_string(c.controllers[j]), std::sqrt(ss / static_cast<double>(runs.size() - 1)), lo, hi, falls,
-             c.seeds);
+             to_string(c.controllers[j]).c_str(), std::sqrt(ss / static_cast<double>(runs.size() - 1)), lo,
+             hi, falls, c.seeds);
       }
   }
   out += c.seeds > 1 ? "\nmeans over the seeds; fell: in any of them\n" : "\n";
@@ -127,7 +128,7 @@ std::string comparison_text(const Comparison& c) {
     for (std::size_t j = 0; j < c.controllers.size(); ++j) {
       const auto& m = c.mean[i][j];
       line("%-22s %-9s %-4s %7s %7.2f %+8.3f %6.3f %6.2f\n", j == 0 ? c.scenarios[i].c_str() : "",
-           to_string(c.controllers[j]), m.fell ? "FELL" : "no",
+           to_string(c.controllers[j]).c_str(), m.fell ? "FELL" : "no",
            std::isfinite(m.settling_s) ? std::to_string(m.settling_s).substr(0, 6).c_str() : "-",
            m.peak_theta_deg, m.final_y_error_m, m.rms_duty, m.saturated_s);
     }
@@ -158,7 +159,7 @@ std::string comparison_json(const Comparison& c) {
 }
 
 RiderSweep rider_sweep(const std::vector<std::string>& scenarios,
-                       const std::vector<ControllerKind>& controllers) {
+                       const std::vector<ControllerChoice>& controllers) {
   RiderSweep sw{controllers, {}};
   const double nominal_height_m = WipParams{}.rider_com_height_m;
   for (const auto& name : scenarios) {
@@ -208,7 +209,7 @@ std::string rider_sweep_text(const RiderSweep& sw) {
   out += buf;
   for (std::size_t j = 0; j < sw.controllers.size(); ++j) {
     const auto r = summarise(sw, j);
-    std::snprintf(buf, sizeof buf, "%-10s %6d %16.4f %16.4f\n", to_string(sw.controllers[j]), r.falls,
+    std::snprintf(buf, sizeof buf, "%-10s %6d %16.4f %16.4f\n", to_string(sw.controllers[j]).c_str(), r.falls,
                   r.mean_rmse, r.worst_rmse);
     out += buf;
   }

@@ -12,7 +12,7 @@ namespace amlfc::sim {
 
 struct Comparison {
   std::vector<std::string> scenarios;
-  std::vector<ControllerKind> controllers;
+  std::vector<ControllerChoice> controllers;
   std::vector<std::vector<RunResult>> runs; // [scenario][controller], the scenario's own seed
   int seeds = 1;                            // runs per cell: the scenario's seed and the next ones
   std::vector<std::vector<std::vector<Metrics>>> per_seed; // [scenario][controller][seed]
@@ -21,8 +21,8 @@ struct Comparison {
 
 /// Runs them all; `record` keeps the samples of each cell's first run (for --out). With seeds > 1,
 /// each cell also runs seeds seed+1 .. seed+seeds-1 and the tables show means over them.
-Comparison compare(const std::vector<std::string>& scenarios, const std::vector<ControllerKind>& controllers,
-                   bool record, int seeds = 1);
+Comparison compare(const std::vector<std::string>& scenarios,
+                   const std::vector<ControllerChoice>& controllers, bool record, int seeds = 1);
 
 /// The mean of every metric over runs; fell and invalid_outputs: any / the sum.
 Metrics mean_metrics(const std::vector<Metrics>& runs);
@@ -44,11 +44,11 @@ struct SweepCell {
   std::vector<Metrics> metrics; // per controller
 };
 struct RiderSweep {
-  std::vector<ControllerKind> controllers;
+  std::vector<ControllerChoice> controllers;
   std::vector<SweepCell> cells;
 };
 RiderSweep rider_sweep(const std::vector<std::string>& scenarios,
-                       const std::vector<ControllerKind>& controllers);
+                       const std::vector<ControllerChoice>& controllers);
 /// Per controller: falls, mean and worst RMSE over the cells.
 std::string rider_sweep_text(const RiderSweep& s);
 std::string rider_sweep_json(const RiderSweep& s);

@@ -6,6 +6,7 @@
 
 #include "design/lqg_design.hpp"
 #include "io/io.hpp"
+#include "sim/external.hpp"
 #include "sim/tuning.hpp"
 
 namespace amlfc::sim {
@@ -15,12 +16,14 @@ using core::ControllerId;
 
 constexpr ControllerInfo kControllers[] = {
     {ControllerKind::amlfc, "amlfc", "the adaptive fuzzy controller", ControllerId::amlfc},
-    {ControllerKind::fuzzy, "fuzzy", "the fixed fuzzy controller (AMLFC's initial sets)", ControllerId::fuzzy},
+    {ControllerKind::fuzzy, "fuzzy", "the fixed fuzzy controller (AMLFC's initial sets)",
+     ControllerId::fuzzy},
     {ControllerKind::pid, "pid", "PID with the paper's gains", ControllerId::pid},
     {ControllerKind::afsmc, "afsmc", "adaptive fuzzy sliding mode", ControllerId::afsmc},
-    {ControllerKind::lqg, "lqg", "an LQR gain on a Kalman estimate, designed on the nominal vehicle (alias lqr)",
-     ControllerId::lqg},
-    {ControllerKind::pid_tuned, "pid-tuned", "PID with the gains of tuning/pid_tuned.toml", ControllerId::pid},
+    {ControllerKind::lqg, "lqg",
+     "an LQR gain on a Kalman estimate, designed on the nominal vehicle (alias lqr)", ControllerId::lqg},
+    {ControllerKind::pid_tuned, "pid-tuned", "PID with the gains of tuning/pid_tuned.toml",
+     ControllerId::pid},
 };
 
 /// What an LQG design depends on: the board's sensors (every field of their table), outer loop
@@ -28,7 +31,8 @@ constexpr ControllerInfo kControllers[] = {
 std::vector<double> design_key(const design::LqgSetup& d) {
   std::vector<double> key;
   for (const auto& f : sensor_fields()) key.push_back(d.sensors.*f.member);
-  for (double v : {d.k_y_deg_per_m, d.k_v_deg_per_mps, d.ref_filter_s, d.ts_s, d.plant_dt_s}) key.push_back(v);
+  for (double v : {d.k_y_deg_per_m, d.k_v_deg_per_mps, d.ref_filter_s, d.ts_s, d.plant_dt_s})
+    key.push_back(v);
   return key;
 }
 
@@ -42,17 +46,29 @@ std::vector<ControllerKind> all_controllers() {
   return v;
 }
 
-ControllerKind parse_controller(const std::string& name) {
+ControllerChoice parse_controller(const std::string& name) {
   for (const auto& c : kControllers)
     if (name == c.name) return c.kind;
   if (name == "lqr") return ControllerKind::lqg; // its name before the estimator made it an LQG
-  throw io::InputError("--controller", 0, "'" + name + "' is not a controller: use " + controller_names());
+  if (name.starts_with(kFisPrefix)) {
+    ControllerChoice c{ControllerKind::fis, name.substr(std::string_view(kFisPrefix).size())};
+    if (c.path.empty())
+      throw io::InputError("--controller", 0, "'fis:' needs a file: fis:PATH.fis or fis:PATH.fll");
+    fis_system(c.path); // read and checked now, before anything runs or is written
+    return c;
+  }
+  throw io::InputError("--controller", 0,
+                       "'" + name + "' is not a controller: use " + controller_names() + " or fis:PATH");
 }
 
 const char* to_string(ControllerKind k) {
   for (const auto& c : kControllers)
     if (c.kind == k) return c.name;
-  return "?";
+  return k == ControllerKind::fis ? "fis" : "?";
+}
+
+std::string to_string(const ControllerChoice& c) {
+  return c.kind == ControllerKind::fis ? kFisPrefix + c.path : to_string(c.kind);
 }
 
 std::string controller_names(const char* sep) {
@@ -94,6 +110,7 @@ ChainSetup chain_setup(const Scenario& s, ControllerKind k) {
   core::ChainConfig<double>& c = out.config;
   for (const auto& info : kControllers)
     if (info.kind == k) c.controller = info.id;
+  if (k == ControllerKind::fis) c.controller = ControllerId::external; // its U comes from the file
   c.amlfc = s.amlfc;
   if (k == ControllerKind::pid_tuned) {
     static const core::PidParams<double> tuned = tuned_pid_params(); // parsed once

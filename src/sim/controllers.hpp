@@ -14,7 +14,22 @@
 
 namespace amlfc::sim {
 
-enum class ControllerKind { amlfc, fuzzy, pid, pid_tuned, afsmc, lqg };
+/// fis is not in the table: it is a user's file, `fis:PATH` (src/sim/external.hpp).
+enum class ControllerKind { amlfc, fuzzy, pid, pid_tuned, afsmc, lqg, fis };
+
+/// How a command names a user's fuzzy controller: fis:PATH.
+inline constexpr const char* kFisPrefix = "fis:";
+
+/// A controller as a command names it: a kind of the table, or fis with the file it runs. A kind
+/// converts to a choice, so whatever takes a choice takes a kind.
+struct ControllerChoice {
+  ControllerKind kind = ControllerKind::amlfc;
+  std::string path; // fis: the .fis or .fll file, as given
+  ControllerChoice() = default;
+  ControllerChoice(ControllerKind k) : kind(k) {} // implicit: every kind is a choice
+  ControllerChoice(ControllerKind k, std::string p) : kind(k), path(std::move(p)) {}
+  friend bool operator==(const ControllerChoice&, const ControllerChoice&) = default;
+};
 
 struct ControllerInfo {
   ControllerKind kind;
@@ -27,9 +42,12 @@ struct ControllerInfo {
 std::span<const ControllerInfo> controllers();
 /// Every controller's kind, in that order.
 std::vector<ControllerKind> all_controllers();
-/// A name of the table, or the alias "lqr" of the LQG; throws io::InputError naming the choices.
-ControllerKind parse_controller(const std::string& name);
-const char* to_string(ControllerKind k);
+/// A name of the table, the alias "lqr" of the LQG, or fis:PATH (the file is read and checked
+/// here, external.hpp); throws io::InputError naming the choices, or the file and what is wrong.
+ControllerChoice parse_controller(const std::string& name);
+const char* to_string(ControllerKind k); // "fis" for fis
+/// The name every output carries: the table's, or "fis:PATH".
+std::string to_string(const ControllerChoice& c);
 /// The names joined by `sep`, in the table's order ("amlfc, fuzzy, ..."), for help texts.
 std::string controller_names(const char* sep = ", ");
 
@@ -41,7 +59,7 @@ std::shared_ptr<const core::LqgParams<double>> lqg_design(const Scenario& s);
 core::LqgParams<double> lqg_params(const Scenario& s);
 
 /// A chain's configuration for a scenario, and for the lqg controller its design (the chain copies
-/// it in: core::ControlChain::configure(config, lqg)).
+/// it in: core::ControlChain::configure(config, lqg)). fis: an external chain (external.hpp).
 struct ChainSetup {
   core::ChainConfig<double> config;
   std::shared_ptr<const core::LqgParams<double>> lqg; // lqg only

@@ -22,8 +22,8 @@ std::vector<std::string> list_faults() {
   return names;
 }
 
-std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios, ControllerKind controller,
-                                 const FaultRunner& runner) {
+std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios,
+                                 const ControllerChoice& controller, const FaultRunner& runner) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<FaultRow> rows;
   for (const auto& name : scenarios) {
@@ -63,7 +63,7 @@ std::string ms(double v) {
 }
 } // namespace
 
-std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind controller,
+std::string faults_text(const std::vector<FaultRow>& rows, const ControllerChoice& controller,
                         const std::string& where) {
   std::string out = std::string("Fault injection behind the safety supervisor, controller ") +
                     to_string(controller) + (where == "target" ? " on the target (firmware in QEMU)" : "") +
@@ -91,7 +91,7 @@ std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind contro
   return out;
 }
 
-std::string faults_json(const std::vector<FaultRow>& rows, ControllerKind controller,
+std::string faults_json(const std::vector<FaultRow>& rows, const ControllerChoice& controller,
                         const std::string& where) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json arr = nlohmann::json::array();

@@ -32,17 +32,17 @@ Outcome outcome_of(const Metrics& m);
 std::vector<std::string> list_faults();
 /// Runs one scenario with the controller; run_faults' default is sim::run, the host's own
 /// controller and supervisor. `amlfc faults --pil` passes the target's.
-using FaultRunner = std::function<RunResult(const Scenario&, ControllerKind)>;
+using FaultRunner = std::function<RunResult(const Scenario&, const ControllerChoice&)>;
 
 /// Runs each scenario (built-in fault names or files) with the controller.
-std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios, ControllerKind controller,
-                                 const FaultRunner& runner = {});
+std::vector<FaultRow> run_faults(const std::vector<std::string>& scenarios,
+                                 const ControllerChoice& controller, const FaultRunner& runner = {});
 
 /// `where` names where the controller and supervisor ran: "host" (the simulator's own, double)
 /// or "target" (the firmware, float).
-std::string faults_text(const std::vector<FaultRow>& rows, ControllerKind controller,
+std::string faults_text(const std::vector<FaultRow>& rows, const ControllerChoice& controller,
                         const std::string& where = "host");
-std::string faults_json(const std::vector<FaultRow>& rows, ControllerKind controller,
+std::string faults_json(const std::vector<FaultRow>& rows, const ControllerChoice& controller,
                         const std::string& where = "host");
 
 } // namespace amlfc::sim

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/external.hpp"
 
 namespace amlfc::sim {
 namespace {
@@ -57,8 +58,10 @@ public:
   Loop(const Scenario& s, bool record, ControlPort& port, RunResult& res)
       : s_(s), record_(record), port_(port), res_(res), m_(res.metrics), rider_rng_(s.seed * 2 + 1),
         sensor_rng_(s.seed * 2 + 2), wip_(s.wip), sway_(s.rider), sensors_(s.sensors), dt_(s.run.plant_dt_s),
-        ts_(s.run.control_period_s), per_control_(std::lround(ts_ / dt_)), steps_(std::lround(s.run.duration_s / dt_)),
-        x_{s.initial.theta_deg * (1 / kDegPerRad), s.initial.rate_dps * (1 / kDegPerRad), s.initial.y_m, s.initial.v_mps},
+        ts_(s.run.control_period_s), per_control_(std::lround(ts_ / dt_)),
+        steps_(std::lround(s.run.duration_s / dt_)), x_{s.initial.theta_deg * (1 / kDegPerRad),
+                                                        s.initial.rate_dps * (1 / kDegPerRad), s.initial.y_m,
+                                                        s.initial.v_mps},
         fired_(s.events.size(), false), stuck_(s.events.size(), std::numeric_limits<double>::quiet_NaN()),
         rmse_cap_(std::lround(s.run.rmse_samples)) {
     sensors_.reset(x_.theta_rad, x_.omega_rps); // the analogue filters were on before t = 0
@@ -145,9 +148,9 @@ private:
     apply_sensor_faults(s_.events, t, raw, reading, sensors_, stuck_);
     const Reference r = outer_loop(t);
     Sample row{};
-    const ControlReply c = port_.step(
-        {t, raw, reading, r.ref_deg, r.ref_rate_dps, r.ref_accel_dps2, x_.y_m - r.y_target_m, x_.v_mps, rider_present_},
-        row);
+    const ControlReply c = port_.step({t, raw, reading, r.ref_deg, r.ref_rate_dps, r.ref_accel_dps2,
+                                       x_.y_m - r.y_target_m, x_.v_mps, rider_present_},
+                                      row);
     duty_cmd_ = c.duty_cmd; // 0 unless RUNNING, and never a non-finite duty
     pushback_deg_ = c.ref_offset_deg;
     in_.duty = core::duty_from_pwm<double>(c.pwm); // Algorithm 2's register, as the H-bridge applies it
@@ -239,12 +242,14 @@ private:
 } // namespace
 
 LocalChain::LocalChain(const ChainSetup& setup) {
+  if (setup.config.controller == core::ControllerId::external)
+    throw std::invalid_argument("an external controller runs in an ExternalChain, which asks it for U");
   const auto r = setup.lqg ? chain_.configure(setup.config, *setup.lqg) : chain_.configure(setup.config);
   if (r != core::ChainResult::ok)
     throw std::invalid_argument("the control chain refused the scenario's configuration");
 }
 
-ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
+core::ChainInput<double> chain_input(const ControlInput& in) {
   core::ChainInput<double> ci;
   ci.theta_deg = in.reading.theta_deg;
   ci.rate_dps = in.reading.rate_dps;
@@ -255,11 +260,15 @@ ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
   ci.y_err_m = in.y_err_m;
   ci.v_mps = in.v_mps;
   ci.rider_present = in.rider_present;
-  const core::ChainOutput<double> r = chain_.step(ci);
+  return ci;
+}
+
+ControlReply chain_step(core::ControlChain<double>& chain, const core::ChainInput<double>& ci, Sample& row) {
+  const core::ChainOutput<double> r = chain.step(ci);
   row.beta_m = r.beta_m;
   row.beta_v = r.beta_v;
   row.p_e = r.p_e;
-  if (const auto* sys = chain_.sets()) {
+  if (const auto* sys = chain.sets()) {
     for (std::size_t k = 0; k < Sample::n_e; ++k) {
       row.e_mean[k] = sys->e.mean[k];
       row.e_width[k] = sys->e.width[k];
@@ -269,16 +278,28 @@ ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
       row.de_width[k] = sys->de.width[k];
     }
   }
-  return {r.pwm, r.u.valid(), r.u.u, r.safety.duty, r.safety.state, r.safety.fault, r.safety.blocked,
+  return {r.pwm,
+          r.u.valid(),
+          r.u.u,
+          r.safety.duty,
+          r.safety.state,
+          r.safety.fault,
+          r.safety.blocked,
           r.safety.theta_ref_offset_deg};
+}
+
+ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
+  return chain_step(chain_, chain_input(in), row);
 }
 
 void LocalChain::parameter_fault() { chain_.parameter_fault(); }
 
-RunResult run(const Scenario& s, ControllerKind kind, bool record_samples, ControlPort* port) {
-  RunResult res{s.name, to_string(kind), {}, {}};
+RunResult run(const Scenario& s, const ControllerChoice& controller, bool record_samples, ControlPort* port) {
+  RunResult res{s.name, to_string(controller), {}, {}};
   std::optional<LocalChain> local;
-  if (!port) port = &local.emplace(chain_setup(s, kind));
+  std::unique_ptr<ControlPort> fis;
+  if (!port && controller.kind == ControllerKind::fis) port = (fis = fis_port(s, controller.path)).get();
+  if (!port) port = &local.emplace(chain_setup(s, controller.kind));
   Loop(s, record_samples, *port, res).run();
   return res;
 }

@@ -89,10 +89,16 @@ public:
   virtual void parameter_fault() = 0;
 };
 
+/// The chain's input at a control instant: the host's readings, references and outer loop of `in`.
+core::ChainInput<double> chain_input(const ControlInput& in);
+/// One step of `chain`: its reply, and the controller's columns of `row` (sets, rates, p_e).
+ControlReply chain_step(core::ControlChain<double>& chain, const core::ChainInput<double>& ci, Sample& row);
+
 /// The chain in this process, in double: what every simulation runs unless told otherwise.
 class LocalChain : public ControlPort {
 public:
-  /// Throws std::invalid_argument if the chain refuses the configuration.
+  /// Throws std::invalid_argument if the chain refuses the configuration, or it is an external
+  /// one (whose U comes from an ExternalChain's controller, sim/external.hpp).
   explicit LocalChain(const ChainSetup& setup);
   ControlReply step(const ControlInput& in, Sample& row) override;
   void parameter_fault() override;
@@ -103,8 +109,10 @@ private:
 
 /// One closed-loop run. `port`, when given, runs the chain instead of a LocalChain of the
 /// scenario's configuration for `controller` (which then only names the run); everything else,
-/// the plant, sensors, noise and metrics, is the same.
-RunResult run(const Scenario& s, ControllerKind controller, bool record_samples, ControlPort* port = nullptr);
+/// the plant, sensors, noise and metrics, is the same. A fis: controller runs in an ExternalChain
+/// (sim/external.hpp).
+RunResult run(const Scenario& s, const ControllerChoice& controller, bool record_samples,
+              ControlPort* port = nullptr);
 
 /// The CSV of a run: one header line (names carry units), one row per control sample.
 std::string to_csv(const RunResult& r);

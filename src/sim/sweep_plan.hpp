@@ -42,7 +42,7 @@ std::string to_string(Shard s);
 
 struct SweepSpec {
   std::string scenario; // built-in name (faults/ included) or file, as `amlfc run` takes it
-  std::vector<ControllerKind> controllers;
+  std::vector<ControllerChoice> controllers;
   std::vector<std::string> sets; // section.key=value, applied to every row before the --vary keys
   std::vector<VaryRange> vary;
   std::size_t samples = 0; // 0: a grid; else Monte Carlo with this many rows

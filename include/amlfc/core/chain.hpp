@@ -10,6 +10,8 @@
 /// The errors are e = theta_ref - theta and de = theta'_ref - theta' with the gyro's rate
 /// (docs/CONVENTIONS.md); the controllers' outputs become a duty as docs/CONVENTIONS.md says:
 /// duty = -k_out U for the model-free ones, -u_c / supply for AFSMC's volts, the LQG's duty as it is.
+/// An external controller (ControllerId::external) is a U computed outside the chain, handed in
+/// with the readings and treated as AMLFC's: valid if finite, duty = -k_out U.
 
 #include <cmath>
 #include <cstdint>
@@ -59,21 +61,29 @@ template <typename T> struct ChainInput {
   T theta_deg = T(0); // [deg] inclinometer reading, NaN when the sensor says it is invalid
   T rate_dps = T(0);  // [deg/s] gyro reading, likewise
   std::uint16_t tilt_counts = 2048, gyro_counts = 2048; // [counts] the ADC codes (rail checks)
-  T ref_deg = T(0);       // [deg] theta_ref, with the supervisor's pushback offset already added
-  T ref_rate_dps = T(0);  // [deg/s] theta'_ref
-  T y_err_m = T(0);       // [m] y - y_target (the LQG's outer loop)
-  T v_mps = T(0);         // [m/s] y', the wheel encoder
+  T ref_deg = T(0);           // [deg] theta_ref, with the supervisor's pushback offset already added
+  T ref_rate_dps = T(0);      // [deg/s] theta'_ref
+  T y_err_m = T(0);           // [m] y - y_target (the LQG's outer loop)
+  T v_mps = T(0);             // [m/s] y', the wheel encoder
   bool rider_present = false; // the footpad switch
   bool late = false;          // control instants were skipped: a missed deadline
+  T u_external = T(0);        // [-] external only: U computed outside, in AMLFC's normalised units
 };
+
+/// The controllers' inputs, e = theta_ref - theta and de = theta'_ref - theta' (docs/CONVENTIONS.md):
+/// the one place they are computed, so that an external controller gets exactly what ours get.
+template <typename T> struct ChainErrors { T e_deg, de_dps; };
+template <typename T> constexpr ChainErrors<T> chain_errors(const ChainInput<T>& in) {
+  return {in.ref_deg - in.theta_deg, in.ref_rate_dps - in.rate_dps};
+}
 
 /// What one step gives: the motor command, and what a log records.
 template <typename T> struct ChainOutput {
-  ControlOutput<T> u{};          // the controller's output (U, volts for AFSMC, duty for the LQG)
-  SupervisorOutput<T> safety{};  // the supervisor's verdict; safety.duty is the duty commanded
-  PwmCommand pwm{};              // Algorithm 2: what the H-bridge gets
-  T p_e = T(0);                  // [deg] AMLFC's propagation error (eq. 9); 0 for the others
-  T beta_m = T(0), beta_v = T(0); // AMLFC's rates as stored; 0 for the others
+  ControlOutput<T> u{};                // the controller's output (U, volts for AFSMC, duty for the LQG)
+  SupervisorOutput<T> safety{};        // the supervisor's verdict; safety.duty is the duty commanded
+  PwmCommand pwm{};                    // Algorithm 2: what the H-bridge gets
+  T p_e = T(0);                        // [deg] AMLFC's propagation error (eq. 9); 0 for the others
+  T beta_m = T(0), beta_v = T(0);      // AMLFC's rates as stored; 0 for the others
   std::uint32_t controller_cycles = 0; // the controller's own step, in the clock's ticks
 };
 
@@ -152,7 +162,8 @@ public:
 
   /// Takes a configuration; on anything but ok nothing changes (the previous one, if any, stays).
   ChainResult configure(const ChainConfig<T>& c) {
-    if (c.controller < ControllerId::amlfc || c.controller > ControllerId::lqg) return ChainResult::unknown_controller;
+    if (c.controller < ControllerId::amlfc || c.controller > ControllerId::external)
+      return ChainResult::unknown_controller;
     if (!valid_common(c)) return ChainResult::bad_config;
     switch (c.controller) {
     case ControllerId::amlfc:
@@ -178,6 +189,7 @@ public:
       if (!valid_limits(slot_.lqg.p)) return ChainResult::bad_config;
       slot_.lqg.s = {};
       break;
+    case ControllerId::external: break; // nothing held: its U comes with each input
     }
     id_ = c.controller;
     ts_s_ = c.control_period_s;
@@ -220,9 +232,9 @@ public:
       out.u.status = Status::bad_parameters;
       return out;
     }
-    const T e = in.ref_deg - in.theta_deg, de = in.ref_rate_dps - in.rate_dps;
+    const ChainErrors<T> err = chain_errors(in);
     const std::uint32_t c0 = clock();
-    out.u = controller_step(in, e, de, out);
+    out.u = controller_step(in, err.e_deg, err.de_dps, out);
     out.controller_cycles = clock() - c0;
     SupervisorInput<T> si;
     si.enable = true;
@@ -235,8 +247,8 @@ public:
     si.rider_present = in.rider_present;
     si.duty_valid = out.u.valid();
     si.duty = out.u.valid() ? duty(out.u.u) : T(0); // invalid output: motor off
-    out.safety = core::step(sup_p_, sup_s_, si);  // 0 in every state but RUNNING, and finite
-    out.pwm = pwm_command(out.safety.duty);       // Algorithm 2
+    out.safety = core::step(sup_p_, sup_s_, si);    // 0 in every state but RUNNING, and finite
+    out.pwm = pwm_command(out.safety.duty);         // Algorithm 2
     return out;
   }
 
@@ -300,13 +312,17 @@ private:
     case ControllerId::afsmc:
       // theta''_ref = 0: the outer loop's reference differenced twice carries y'', which the motor
       // voltage sets at once, so it would feed AFSMC's own previous output back (docs/BASELINES.md).
-      return core::step(slot_.afsmc.p, slot_.afsmc.s, AfsmcInput<T>{e, de, in.theta_deg, in.rate_dps, T(0)}, ts_s_);
+      return core::step(slot_.afsmc.p, slot_.afsmc.s, AfsmcInput<T>{e, de, in.theta_deg, in.rate_dps, T(0)},
+                        ts_s_);
     case ControllerId::lqg:
       // The readings in SI, and theta_ref as e + theta (to rounding): the LQG tracks the shared outer
       // loop's lean, which eq. 23 measures every controller against.
       return core::step(slot_.lqg.p, slot_.lqg.s,
-                        LqgInput<T>{in.theta_deg / deg_per_rad, in.rate_dps / deg_per_rad, in.y_err_m, in.v_mps,
-                                    (e + in.theta_deg) / deg_per_rad});
+                        LqgInput<T>{in.theta_deg / deg_per_rad, in.rate_dps / deg_per_rad, in.y_err_m,
+                                    in.v_mps, (e + in.theta_deg) / deg_per_rad});
+    case ControllerId::external: // not finite: the invalid-output path (motor off, supervisor fault)
+      if (std::isfinite(in.u_external)) return {in.u_external, Status::ok};
+      return {T(0), Status::non_finite_output};
     }
     return {T(0), Status::bad_parameters};
   }
