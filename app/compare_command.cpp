@@ -25,7 +25,8 @@ void add_compare_command(CLI::App& root) {
   cmd->add_option("--scenarios", o->scenarios,
                   "Comma-separated scenario names or files (default: the five built-in)")
       ->type_name("LIST");
-  cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
+  cmd->add_option("--controllers", o->controllers,
+                  "Comma-separated: " + sim::controller_names())
       ->type_name("LIST")
       ->capture_default_str();
   cmd->add_flag("--json", o->json,

@@ -30,7 +30,8 @@ void add_faults_command(CLI::App& root) {
   cmd->add_option("scenarios", o->files,
                   "Scenario files with an [expect] section (default: the built-in faults)")
       ->type_name("FILE...");
-  cmd->add_option("--controller", o->controller, controller_help())->capture_default_str();
+  cmd->add_option("--controller", o->controller, controller_help())
+      ->capture_default_str();
   cmd->add_flag("--json", o->json,
                 "Print {\"controller\": ..., \"faults\": [{...}, ...]} instead of the table");
   cmd->add_flag("--pil", o->pil,

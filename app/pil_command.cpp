@@ -172,7 +172,9 @@ void add_pil_command(CLI::App& root) {
   cmd->add_option("--scenario", o->scenario, "A built-in scenario name or a .toml file")
       ->type_name("NAME|FILE")
       ->capture_default_str();
-  cmd->add_option("--controller", o->controller, controller_help())->type_name("NAME")->capture_default_str();
+  cmd->add_option("--controller", o->controller, controller_help())
+      ->type_name("NAME")
+      ->capture_default_str();
   cmd->add_option("--set", o->sets, "Override a scenario key (repeatable), as for `amlfc run`")
       ->type_name("KEY=VALUE");
   cmd->add_option("--out", o->out, "Write the PIL run's CSV (the columns of `amlfc run`)")->type_name("FILE");

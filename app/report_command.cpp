@@ -43,7 +43,8 @@ void add_report_command(CLI::App& root) {
   auto* scen = cmd->add_option("--scenarios", o->scenarios,
                                "Comma-separated scenario names or files (default: the five built-in)")
                    ->type_name("LIST");
-  auto* ctl = cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
+  auto* ctl = cmd->add_option("--controllers", o->controllers,
+                              "Comma-separated: " + sim::controller_names())
                   ->type_name("LIST")
                   ->capture_default_str();
   cmd->add_flag("--no-sweep", o->no_sweep,

@@ -16,14 +16,12 @@ using core::ControllerId;
 
 constexpr ControllerInfo kControllers[] = {
     {ControllerKind::amlfc, "amlfc", "the adaptive fuzzy controller", ControllerId::amlfc},
-    {ControllerKind::fuzzy, "fuzzy", "the fixed fuzzy controller (AMLFC's initial sets)",
-     ControllerId::fuzzy},
+    {ControllerKind::fuzzy, "fuzzy", "the fixed fuzzy controller (AMLFC's initial sets)", ControllerId::fuzzy},
     {ControllerKind::pid, "pid", "PID with the paper's gains", ControllerId::pid},
     {ControllerKind::afsmc, "afsmc", "adaptive fuzzy sliding mode", ControllerId::afsmc},
-    {ControllerKind::lqg, "lqg",
-     "an LQR gain on a Kalman estimate, designed on the nominal vehicle (alias lqr)", ControllerId::lqg},
-    {ControllerKind::pid_tuned, "pid-tuned", "PID with the gains of tuning/pid_tuned.toml",
-     ControllerId::pid},
+    {ControllerKind::lqg, "lqg", "an LQR gain on a Kalman estimate, designed on the nominal vehicle (alias lqr)",
+     ControllerId::lqg},
+    {ControllerKind::pid_tuned, "pid-tuned", "PID with the gains of tuning/pid_tuned.toml", ControllerId::pid},
 };
 
 /// What an LQG design depends on: the board's sensors (every field of their table), outer loop
@@ -31,8 +29,7 @@ constexpr ControllerInfo kControllers[] = {
 std::vector<double> design_key(const design::LqgSetup& d) {
   std::vector<double> key;
   for (const auto& f : sensor_fields()) key.push_back(d.sensors.*f.member);
-  for (double v : {d.k_y_deg_per_m, d.k_v_deg_per_mps, d.ref_filter_s, d.ts_s, d.plant_dt_s})
-    key.push_back(v);
+  for (double v : {d.k_y_deg_per_m, d.k_v_deg_per_mps, d.ref_filter_s, d.ts_s, d.plant_dt_s}) key.push_back(v);
   return key;
 }
 

@@ -58,10 +58,8 @@ public:
   Loop(const Scenario& s, bool record, ControlPort& port, RunResult& res)
       : s_(s), record_(record), port_(port), res_(res), m_(res.metrics), rider_rng_(s.seed * 2 + 1),
         sensor_rng_(s.seed * 2 + 2), wip_(s.wip), sway_(s.rider), sensors_(s.sensors), dt_(s.run.plant_dt_s),
-        ts_(s.run.control_period_s), per_control_(std::lround(ts_ / dt_)),
-        steps_(std::lround(s.run.duration_s / dt_)), x_{s.initial.theta_deg * (1 / kDegPerRad),
-                                                        s.initial.rate_dps * (1 / kDegPerRad), s.initial.y_m,
-                                                        s.initial.v_mps},
+        ts_(s.run.control_period_s), per_control_(std::lround(ts_ / dt_)), steps_(std::lround(s.run.duration_s / dt_)),
+        x_{s.initial.theta_deg * (1 / kDegPerRad), s.initial.rate_dps * (1 / kDegPerRad), s.initial.y_m, s.initial.v_mps},
         fired_(s.events.size(), false), stuck_(s.events.size(), std::numeric_limits<double>::quiet_NaN()),
         rmse_cap_(std::lround(s.run.rmse_samples)) {
     sensors_.reset(x_.theta_rad, x_.omega_rps); // the analogue filters were on before t = 0
@@ -148,9 +146,9 @@ private:
     apply_sensor_faults(s_.events, t, raw, reading, sensors_, stuck_);
     const Reference r = outer_loop(t);
     Sample row{};
-    const ControlReply c = port_.step({t, raw, reading, r.ref_deg, r.ref_rate_dps, r.ref_accel_dps2,
-                                       x_.y_m - r.y_target_m, x_.v_mps, rider_present_},
-                                      row);
+    const ControlReply c = port_.step(
+        {t, raw, reading, r.ref_deg, r.ref_rate_dps, r.ref_accel_dps2, x_.y_m - r.y_target_m, x_.v_mps, rider_present_},
+        row);
     duty_cmd_ = c.duty_cmd; // 0 unless RUNNING, and never a non-finite duty
     pushback_deg_ = c.ref_offset_deg;
     in_.duty = core::duty_from_pwm<double>(c.pwm); // Algorithm 2's register, as the H-bridge applies it
@@ -278,13 +276,7 @@ ControlReply chain_step(core::ControlChain<double>& chain, const core::ChainInpu
       row.de_width[k] = sys->de.width[k];
     }
   }
-  return {r.pwm,
-          r.u.valid(),
-          r.u.u,
-          r.safety.duty,
-          r.safety.state,
-          r.safety.fault,
-          r.safety.blocked,
+  return {r.pwm, r.u.valid(), r.u.u, r.safety.duty, r.safety.state, r.safety.fault, r.safety.blocked,
           r.safety.theta_ref_offset_deg};
 }
 

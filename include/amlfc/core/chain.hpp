@@ -61,10 +61,10 @@ template <typename T> struct ChainInput {
   T theta_deg = T(0); // [deg] inclinometer reading, NaN when the sensor says it is invalid
   T rate_dps = T(0);  // [deg/s] gyro reading, likewise
   std::uint16_t tilt_counts = 2048, gyro_counts = 2048; // [counts] the ADC codes (rail checks)
-  T ref_deg = T(0);           // [deg] theta_ref, with the supervisor's pushback offset already added
-  T ref_rate_dps = T(0);      // [deg/s] theta'_ref
-  T y_err_m = T(0);           // [m] y - y_target (the LQG's outer loop)
-  T v_mps = T(0);             // [m/s] y', the wheel encoder
+  T ref_deg = T(0);       // [deg] theta_ref, with the supervisor's pushback offset already added
+  T ref_rate_dps = T(0);  // [deg/s] theta'_ref
+  T y_err_m = T(0);       // [m] y - y_target (the LQG's outer loop)
+  T v_mps = T(0);         // [m/s] y', the wheel encoder
   bool rider_present = false; // the footpad switch
   bool late = false;          // control instants were skipped: a missed deadline
   T u_external = T(0);        // [-] external only: U computed outside, in AMLFC's normalised units
@@ -79,11 +79,11 @@ template <typename T> constexpr ChainErrors<T> chain_errors(const ChainInput<T>&
 
 /// What one step gives: the motor command, and what a log records.
 template <typename T> struct ChainOutput {
-  ControlOutput<T> u{};                // the controller's output (U, volts for AFSMC, duty for the LQG)
-  SupervisorOutput<T> safety{};        // the supervisor's verdict; safety.duty is the duty commanded
-  PwmCommand pwm{};                    // Algorithm 2: what the H-bridge gets
-  T p_e = T(0);                        // [deg] AMLFC's propagation error (eq. 9); 0 for the others
-  T beta_m = T(0), beta_v = T(0);      // AMLFC's rates as stored; 0 for the others
+  ControlOutput<T> u{};          // the controller's output (U, volts for AFSMC, duty for the LQG)
+  SupervisorOutput<T> safety{};  // the supervisor's verdict; safety.duty is the duty commanded
+  PwmCommand pwm{};              // Algorithm 2: what the H-bridge gets
+  T p_e = T(0);                  // [deg] AMLFC's propagation error (eq. 9); 0 for the others
+  T beta_m = T(0), beta_v = T(0); // AMLFC's rates as stored; 0 for the others
   std::uint32_t controller_cycles = 0; // the controller's own step, in the clock's ticks
 };
 
@@ -247,8 +247,8 @@ public:
     si.rider_present = in.rider_present;
     si.duty_valid = out.u.valid();
     si.duty = out.u.valid() ? duty(out.u.u) : T(0); // invalid output: motor off
-    out.safety = core::step(sup_p_, sup_s_, si);    // 0 in every state but RUNNING, and finite
-    out.pwm = pwm_command(out.safety.duty);         // Algorithm 2
+    out.safety = core::step(sup_p_, sup_s_, si);  // 0 in every state but RUNNING, and finite
+    out.pwm = pwm_command(out.safety.duty);       // Algorithm 2
     return out;
   }
 
@@ -312,8 +312,7 @@ private:
     case ControllerId::afsmc:
       // theta''_ref = 0: the outer loop's reference differenced twice carries y'', which the motor
       // voltage sets at once, so it would feed AFSMC's own previous output back (docs/BASELINES.md).
-      return core::step(slot_.afsmc.p, slot_.afsmc.s, AfsmcInput<T>{e, de, in.theta_deg, in.rate_dps, T(0)},
-                        ts_s_);
+      return core::step(slot_.afsmc.p, slot_.afsmc.s, AfsmcInput<T>{e, de, in.theta_deg, in.rate_dps, T(0)}, ts_s_);
     case ControllerId::lqg:
       // The readings in SI, and theta_ref as e + theta (to rounding): the LQG tracks the shared outer
       // loop's lean, which eq. 23 measures every controller against.

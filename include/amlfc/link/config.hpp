@@ -79,14 +79,10 @@ inline core::ChainConfig<float> chain_config(const ConfigMsg& m) {
 
 /// The link's part of a message.
 inline LinkSetup link_setup(const ConfigMsg& m) {
-  return {{m.tilt_lo_deg, m.tilt_hi_deg, m.tilt_bits},
-          {m.gyro_lo_dps, m.gyro_hi_dps, m.gyro_bits},
-          m.link_timeout_ms};
+  return {{m.tilt_lo_deg, m.tilt_hi_deg, m.tilt_bits}, {m.gyro_lo_dps, m.gyro_hi_dps, m.gyro_bits}, m.link_timeout_ms};
 }
 
-inline bool valid(const LinkSetup& l) {
-  return core::valid(l.tilt) && core::valid(l.gyro) && l.link_timeout_ms > 0;
-}
+inline bool valid(const LinkSetup& l) { return core::valid(l.tilt) && core::valid(l.gyro) && l.link_timeout_ms > 0; }
 
 /// What of a chain's configuration the message cannot carry and the configured controller uses
 /// (the target would run its defaults instead), or nullptr if the target runs the chain as it is.
