@@ -40,7 +40,8 @@ void BM_compare_five_by_six(benchmark::State& state) {
   using K = sim::ControllerKind;
   const auto scenarios = sim::list_scenarios();
   for (auto _ : state) {
-    auto c = sim::compare(scenarios, sim::all_controllers(), false);
+    const auto all = sim::all_controllers();
+    auto c = sim::compare(scenarios, {all.begin(), all.end()}, false);
     benchmark::DoNotOptimize(c);
   }
 }

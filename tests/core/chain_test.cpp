@@ -51,6 +51,28 @@ TEST(ControlChain, UnconfiguredCommandsNothing) {
   EXPECT_EQ(c.sets(), nullptr);
 }
 
+TEST(ControlChain, AnExternalControllersUIsMappedLikeAmlfcsAndANanIsAnInvalidOutput) {
+  ControlChain<double> c;
+  ASSERT_EQ(c.configure(config(ControllerId::external)), ChainResult::ok);
+  EXPECT_EQ(c.sets(), nullptr);
+  auto in = tilted(1.0, -3.0);
+  in.ref_deg = 0.5;
+  in.ref_rate_dps = 1.0;
+  EXPECT_EQ(chain_errors(in).e_deg, 0.5 - 1.0); // e = theta_ref - theta
+  EXPECT_EQ(chain_errors(in).de_dps, 1.0 + 3.0); // de = theta'_ref - theta'
+  in.u_external = 0.3;
+  auto out = c.step(in);
+  EXPECT_TRUE(out.u.valid());
+  EXPECT_EQ(out.u.u, 0.3);
+  EXPECT_DOUBLE_EQ(out.safety.duty, -0.5 * 0.3); // duty = -k_out U
+  in.u_external = std::numeric_limits<double>::quiet_NaN();
+  out = c.step(in);
+  EXPECT_FALSE(out.u.valid());
+  EXPECT_EQ(out.safety.duty, 0.0);
+  EXPECT_EQ(out.pwm.reg, 0);
+  EXPECT_EQ(out.safety.fault, Fault::controller_invalid);
+}
+
 TEST(ControlChain, ModelFreeControllersDriveMinusKoutTimesTheirOutput) {
   for (ControllerId id : {ControllerId::amlfc, ControllerId::fuzzy, ControllerId::pid}) {
     ControlChain<double> c;

@@ -36,6 +36,14 @@ TEST(LinkConfig, EveryScenarioAndControllerSurvivesTheTripAsItsFloatCopy) {
   }
 }
 
+TEST(LinkConfig, AnExternalControllerIsNotCarriedAndPilRefusesIt) {
+  const auto s = sim::load_scenario("balance");
+  const auto c = core::convert_config<float>(sim::chain_setup(s, sim::ControllerKind::fis).config);
+  ASSERT_NE(link::not_carried(c), nullptr);
+  EXPECT_NE(std::string(link::not_carried(c)).find("external controller"), std::string::npos);
+  EXPECT_THROW(pil::make_config(s, sim::ControllerKind::fis), pil::LinkError);
+}
+
 TEST(LinkConfig, LinkSetupCarriesTheScenariosConverters) {
   auto s = sim::load_scenario("balance");
   s.sensors.inclinometer_range_deg = 30;

@@ -143,6 +143,8 @@ TEST(TargetController, RefusesABadConfigurationAndKeepsThePreviousOne) {
   ConfigMsg c = config(ControllerId::pid);
   c.controller = 9;
   EXPECT_EQ(t.configure(c), AckResult::unknown_controller);
+  c.controller = static_cast<std::uint8_t>(ControllerId::external); // a U computed on the host
+  EXPECT_EQ(t.configure(c), AckResult::unknown_controller);
   c = config(ControllerId::pid);
   c.tilt_hi_deg = c.tilt_lo_deg; // empty ADC range
   EXPECT_EQ(t.configure(c), AckResult::bad_config);

@@ -10,7 +10,7 @@ namespace {
 
 TEST(Compare, EveryScenarioTimesEveryControllerWithTheSameSetUp) {
   const std::vector<std::string> scenarios = {"balance", "move_forward"};
-  const std::vector<ControllerKind> controllers = {ControllerKind::amlfc, ControllerKind::fuzzy,
+  const std::vector<ControllerChoice> controllers = {ControllerKind::amlfc, ControllerKind::fuzzy,
                                                    ControllerKind::pid};
   const auto c = compare(scenarios, controllers, false);
   ASSERT_EQ(c.runs.size(), 2u);
@@ -63,8 +63,8 @@ namespace {
 
 TEST(Compare, NoControllerEverCommandsANonFiniteDutyInAnyScenario) {
   using K = ControllerKind;
-  const auto c =
-      compare(list_scenarios(), all_controllers(), true);
+  const auto all = all_controllers();
+  const auto c = compare(list_scenarios(), {all.begin(), all.end()}, true);
   for (const auto& row : c.runs)
     for (const auto& r : row) {
       EXPECT_EQ(r.metrics.invalid_outputs, 0) << r.scenario << " " << r.controller;
