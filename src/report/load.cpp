@@ -155,7 +155,7 @@ ReportInput read_compare_dir(const std::string& dir) {
     auto& row = in.samples.emplace_back();
     const auto stem = fs::path(s).stem().string(); // as compare --out names the files
     for (const auto& c : in.controllers) {
-      const auto csv = fs::path(dir) / (stem + "_" + c + ".csv");
+      const auto csv = fs::path(dir) / (stem + "_" + sim::file_name_part(c) + ".csv");
       if (!in.comparison["scenarios"][s].contains(c)) {
         row.emplace_back();
         continue;

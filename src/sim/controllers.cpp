@@ -1,6 +1,7 @@
 // The controllers by name, and a scenario's chain configuration (see controllers.hpp).
 #include "sim/controllers.hpp"
 
+#include <cctype>
 #include <map>
 #include <mutex>
 
@@ -66,6 +67,13 @@ const char* to_string(ControllerKind k) {
 
 std::string to_string(const ControllerChoice& c) {
   return c.kind == ControllerKind::fis ? kFisPrefix + c.path : to_string(c.kind);
+}
+
+std::string file_name_part(const std::string& controller_name) {
+  std::string out = controller_name;
+  for (char& c : out)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
+  return out;
 }
 
 std::string controller_names(const char* sep) {

@@ -48,6 +48,9 @@ ControllerChoice parse_controller(const std::string& name);
 const char* to_string(ControllerKind k); // "fis" for fis
 /// The name every output carries: the table's, or "fis:PATH".
 std::string to_string(const ControllerChoice& c);
+/// A controller's name as part of a file name (compare --out's SCENARIO_CONTROLLER.csv): the
+/// table's names as they are; in "fis:PATH" every character outside [A-Za-z0-9._-] becomes '_'.
+std::string file_name_part(const std::string& controller_name);
 /// The names joined by `sep`, in the table's order ("amlfc, fuzzy, ..."), for help texts.
 std::string controller_names(const char* sep = ", ");
 
