@@ -18,6 +18,13 @@ std::string number(double v) {
   return buf;
 }
 
+/// fuzzylite's messages end with where in its own source they arose, on further lines.
+std::string first_line(std::string s) {
+  if (const auto cut = s.find('\n'); cut != std::string::npos) s.resize(cut);
+  while (!s.empty() && s.front() == ' ') s.erase(0, 1);
+  return s;
+}
+
 } // namespace
 
 struct System::Engine {
@@ -44,13 +51,12 @@ System System::load(const std::string& path) {
 }
 
 System System::parse(const std::string& text, const std::string& file, bool fll) {
+  fl::fuzzylite::setLogging(false); // it would print a rule it cannot load on standard output
   std::unique_ptr<fl::Engine> e;
   try {
     e.reset(fll ? fl::FllImporter().fromString(text) : fl::FisImporter().fromString(text));
   } catch (const std::exception& x) { // fuzzylite's fl::Exception carries its own file and line too
-    std::string why = x.what();
-    if (const auto cut = why.find('\n'); cut != std::string::npos) why.resize(cut);
-    throw io::InputError(file, 0, "fuzzylite cannot read it: " + why);
+    throw io::InputError(file, 0, "fuzzylite cannot read it: " + first_line(x.what()));
   }
   if (!e) throw io::InputError(file, 0, "fuzzylite cannot read it");
   const std::size_t ni = e->numberOfInputVariables(), no = e->numberOfOutputVariables();
@@ -59,6 +65,17 @@ System System::parse(const std::string& text, const std::string& file, bool fll)
                          std::to_string(ni) + " input" + (ni == 1 ? "" : "s") + " and " + std::to_string(no) +
                              " output" + (no == 1 ? "" : "s") +
                              ": fis: needs 2 inputs (e [deg], de [deg/s]) and 1 output (U)");
+  for (std::size_t b = 0; b < e->numberOfRuleBlocks(); ++b) // the importers skip a rule they cannot load
+    for (fl::Rule* r : e->getRuleBlock(b)->rules()) {
+      if (r->isLoaded()) continue;
+      std::string why = "it does not parse";
+      try {
+        r->load(e.get());
+      } catch (const std::exception& x) {
+        why = first_line(x.what());
+      }
+      throw io::InputError(file, 0, "fuzzylite cannot read its rule '" + r->getText() + "': " + why);
+    }
   std::string status;
   if (!e->isReady(&status)) {
     for (char& c : status)

@@ -73,6 +73,36 @@ TEST_F(Cli, EveryBadCsvIsRefusedByFisEval) {
   EXPECT_GE(n, 9);
 }
 
+TEST_F(Cli, EveryBadFisControllerFileIsRefusedByRunCompareSweepAndReport) {
+  // --controller fis:PATH: no space between the prefix and the file, so each command is built here.
+  const auto out = dir_ / "out";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(kBad / "fisctl")) {
+    const auto& p = entry.path();
+    ++files;
+    int line = -1;
+    std::string phrase;
+    EXPECT_TRUE(expectation(p, p.extension() == ".fis" ? "%%" : "#", line, phrase)) << p << " lacks its expectation";
+    const std::string fis = "'fis:" + p.string() + "'";
+    for (const std::string args : {"run --controller " + fis + " --out '" + out.string() + "'",
+                                   "compare --scenarios balance --controllers amlfc," + fis + " --out '" +
+                                       out.string() + "'",
+                                   "sweep --scenario balance --controllers " + fis +
+                                       " --vary vehicle.rider_mass_kg=60:120:2 --out '" + out.string() + "'",
+                                   "report --scenarios balance --controllers " + fis + " --no-sweep --out '" +
+                                       out.string() + "'"}) {
+      const auto r = run(args);
+      EXPECT_EQ(r.code, 2) << args;
+      EXPECT_NE(r.err.find(p.string() + ": "), std::string::npos) << args << "\ngot: " << r.err;
+      EXPECT_NE(r.err.find(phrase), std::string::npos)
+          << args << "\nexpected: " << phrase << "\ngot: " << r.err;
+      EXPECT_EQ(r.out, "") << args;
+      EXPECT_FALSE(fs::exists(out)) << args << " left an output";
+    }
+  }
+  EXPECT_GE(files, 8);
+}
+
 TEST_F(Cli, EveryBadCommandLineExitsWith2AndSaysWhy) {
   std::ifstream in(kBad / "flags.txt");
   ASSERT_TRUE(in) << "tests/data/bad/flags.txt";
