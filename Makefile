@@ -8,12 +8,13 @@ FUZZ_BUILD ?= build-fuzz
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 AMLFC      := $(BUILD)/amlfc
 
-# What the build, the tests (fuzzylite as oracle, the Cortex-M4F image and its run in QEMU), the
+# What the build, the tests (fuzzylite as oracle, its command and examples for the conformance test,
+# the Cortex-M4F image and its run in QEMU), the
 # benchmarks and the fuzzers (clang with its libFuzzer and sanitizer runtimes, llvm-symbolizer for
 # readable reports) need, by Debian package name. Highway is the host's vector inference; SLEEF and
 # xsimd are compared with it by the benchmark only (docs/PERFORMANCE.md).
 DEB_PACKAGES := cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
-                libfuzzylite-dev libtomlplusplus-dev libeigen3-dev nlohmann-json3-dev \
+                libfuzzylite-dev fuzzylite libtomlplusplus-dev libeigen3-dev nlohmann-json3-dev \
                 libhwy-dev libsleef-dev libxsimd-dev \
                 gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib \
                 qemu-system-arm clang libclang-rt-dev llvm

@@ -20,6 +20,7 @@ set(AMLFC_TEST_LIBS_src_sim_plant_test amlfc::model)  # model tests, under their
 set(AMLFC_TEST_LIBS_src_sim_sensors_test amlfc::model)
 set(AMLFC_TEST_LIBS_src_sim_tune_test amlfc::tune)
 set(AMLFC_TEST_LIBS_src_fis_fis_oracle_test amlfc::fis amlfc::io)
+set(AMLFC_TEST_LIBS_src_fisext_conformance_test amlfc::fisext amlfc::fis amlfc::io) # and our own importer
 set(AMLFC_TEST_LIBS_src_sim_external_test amlfc::sim amlfc::fis amlfc::fisext) # fis: against our own engine
 foreach(t src_sim_compare_test src_sim_faults_test src_sim_sweep_test) # they read sim's --json
   set(AMLFC_TEST_LIBS_${t} amlfc::sim nlohmann_json::nlohmann_json)
