@@ -50,12 +50,13 @@ include(cmake/embed_toml.cmake)
 
 amlfc_add_library(io) # the error type of bad input (file, line, what) and file helpers
 amlfc_add_library(fis PUBLIC amlfc::core PRIVATE hwy::hwy) # .fis/.fll files; Highway for the batch path
-amlfc_add_library(fisext PUBLIC amlfc::io PRIVATE fuzzylite::fuzzylite) # any 2-input system, by fuzzylite
+# Any 2-input system, evaluated by fuzzylite, and the least-squares fit of AMLFC's form to one.
+amlfc_add_library(fisext PUBLIC amlfc::io amlfc::fis PRIVATE fuzzylite::fuzzylite Eigen3::Eigen)
 amlfc_add_library(model PUBLIC amlfc::core PRIVATE Eigen3::Eigen) # the twin: plant, sensors
 amlfc_add_library(design PUBLIC amlfc::model Eigen3::Eigen nlohmann_json::nlohmann_json) # LQR, LQG
 # Scenarios, the runner and what runs it; io is PUBLIC because its errors are sim's.
 amlfc_add_library(sim PUBLIC amlfc::design amlfc::io
-                      PRIVATE amlfc::fisext tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+                      PRIVATE amlfc::fis amlfc::fisext tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
 # scenarios/*.toml, scenarios/faults/*.toml and tuning/*.toml, compiled in so that `--scenario
 # NAME`, `amlfc faults` and `pid-tuned` need no file at run time.
 amlfc_embed_toml(amlfc_sim scenarios scenarios)
@@ -69,7 +70,7 @@ amlfc_add_library(report PUBLIC amlfc::sim amlfc::io nlohmann_json::nlohmann_jso
 find_package(CLI11 CONFIG REQUIRED)
 file(GLOB AMLFC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(amlfc ${AMLFC_APP_SOURCES})
-target_link_libraries(amlfc PRIVATE amlfc::fis amlfc::sim amlfc::tune amlfc::pil amlfc::report CLI11::CLI11)
+target_link_libraries(amlfc PRIVATE amlfc::fis amlfc::fisext amlfc::sim amlfc::tune amlfc::pil amlfc::report CLI11::CLI11)
 # CLI11 is header-only and every command's file includes it: compiled once as a precompiled header
 # instead of eleven times, which is most of what `make demo` spends on the command line's files.
 target_precompile_headers(amlfc PRIVATE <CLI/CLI.hpp>)

@@ -1,4 +1,4 @@
-// amlfc fis export | eval | convert: MATLAB .fis and FuzzyLite .fll files of the fuzzy system.
+// amlfc fis export | eval | convert | fit: MATLAB .fis and FuzzyLite .fll files of the fuzzy system.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -7,6 +7,8 @@
 #include "amlfc/core/fuzzy_system.hpp"
 #include "commands.hpp"
 #include "fis/fis.hpp"
+#include "fisext/fisext.hpp"
+#include "fisext/fit.hpp"
 #include "io/io.hpp"
 
 namespace amlfc::app {
@@ -139,6 +141,47 @@ void add_convert(CLI::App& fis) {
   });
 }
 
+/// "NxM": the sets per input of fis fit.
+std::pair<std::size_t, std::size_t> parse_sets(const std::string& text) {
+  unsigned a = 0, b = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &a, &x, &b, &rest) != 3 || x != 'x')
+    throw io::InputError("--sets", 0, "'" + text + "' is not N x M sets per input, e.g. 5x5");
+  return {a, b};
+}
+
+void add_fit(CLI::App& fis) {
+  struct Opts {
+    std::string in, out, sets = "5x5";
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = fis.add_subcommand(
+      "fit", "Fit AMLFC's form (Gaussian sets, singleton outputs) to any 2-input, 1-output .fis or .fll\n"
+             "that fuzzylite reads, by least squares over its input ranges, and print the RMS and\n"
+             "maximum error. The result is a .fis that AMLFC starts from ([controller] initial).");
+  cmd->add_option("IN", o->in, "A .fis or .fll file (fuzzylite reads it)")->required()->type_name("FILE");
+  cmd->add_option("--out", o->out, "The fitted system: OUT.fis (MATLAB) or OUT.fll")->required()->type_name("FILE");
+  cmd->add_option("--sets", o->sets, "Gaussian sets of input 1 x input 2 (2..9 each); AMLFC runs 5x5")
+      ->type_name("NxM")
+      ->capture_default_str();
+  cmd->callback([o] {
+    const auto [n_e, n_de] = parse_sets(o->sets);
+    auto sys = fisext::System::load(o->in);
+    const auto r = fisext::fit(sys, n_e, n_de);
+    const std::string text = o->out.ends_with(".fll") ? fis::write_fll(r.model) : fis::write_fis(r.model);
+    io::write_atomic(o->out, text);
+    const auto range = sys.output();
+    std::printf("amlfc fis fit: %s (%s) with %zux%zu Gaussian sets: %zu singletons on %s\n", o->in.c_str(),
+                sys.type().c_str(), n_e, n_de, n_e * n_de, o->out.c_str());
+    std::printf("  RMS error %.3g, max error %.3g in %s [its unit; its range %g..%g] at %s = %g, %s = %g\n", r.rms,
+                r.max_abs, sys.output_name().c_str(), range.lo, range.hi, sys.input_name(0).c_str(), r.worst_x1,
+                sys.input_name(1).c_str(), r.worst_x2);
+    std::printf("  over %zu check points (the fit grid and its midpoints)", r.points);
+    if (r.skipped) std::printf("; %zu points where the file has no output left out", r.skipped);
+    std::printf("\n");
+  });
+}
+
 } // namespace
 
 void add_fis_commands(CLI::App& root) {
@@ -148,6 +191,7 @@ void add_fis_commands(CLI::App& root) {
   add_export(*fis);
   add_eval(*fis);
   add_convert(*fis);
+  add_fit(*fis);
 }
 
 } // namespace amlfc::app

@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "io/io.hpp"
+#include "sim/initial_fis.hpp"
 #include "sim/builtin_scenarios.hpp"
 
 namespace amlfc::sim {
@@ -340,6 +341,8 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
           "a path");
     } else if (key == "paper_literal") {
       s.amlfc.paper_literal = r.boolean(n, "controller.paper_literal");
+    } else if (key == "initial") { // a .fis of 5 x 5 sets, e.g. from amlfc fis fit
+      s.amlfc.initial = initial_system_from_fis(r.string(n, "controller.initial"));
     } else if (read_bounds(r, s.amlfc, key, n)) {
     } else if (!r.field<Amlfc>(kControllerFields, s.amlfc, section, key, n)) {
       r.unknown(n, section, key);

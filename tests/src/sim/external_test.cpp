@@ -13,6 +13,7 @@
 
 #include "fis/fis.hpp"
 #include "fisext/fisext.hpp"
+#include "fisext/fit.hpp"
 #include "io/io.hpp"
 
 namespace amlfc::sim {
@@ -217,6 +218,31 @@ RuleBlock: pd
     EXPECT_EQ(r.metrics.invalid_outputs, 0) << name;
     EXPECT_LT(r.metrics.rmse_deg, 1.0) << name; // 0.73, 0.68, 0.35 deg
   }
+}
+
+TEST_F(FisFile, AFittedSystemStartsAmlfcFromControllerInitial) {
+  // fis fit of the default system, read back as [controller] initial: AMLFC's initial sets and
+  // outputs are the default's (to fuzzylite's tolerance), and so is its run.
+  const auto d = core::default_system<double>();
+  auto sys = fisext::System::parse(fis::write_fll(fis::to_model(d)), "default.fll", true);
+  const auto path = write("fit.fis", fis::write_fis(fisext::fit(sys, 5, 5).model));
+  auto s = load_scenario("balance");
+  apply_override(s, "controller.initial=\"" + path + "\"");
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_NEAR(s.amlfc.initial.e.mean[i], d.e.mean[i], 1e-12);
+    EXPECT_NEAR(s.amlfc.initial.de.width[i], d.de.width[i], 1e-12);
+    for (std::size_t j = 0; j < 5; ++j) {
+      EXPECT_NEAR(s.amlfc.initial.out[i][j], d.out[i][j], 1e-5);
+      EXPECT_EQ(s.amlfc.initial.weight[i][j], 1.0);
+    }
+  }
+  const auto ours = run(load_scenario("balance"), ControllerKind::amlfc, false).metrics;
+  const auto fitted = run(s, ControllerKind::amlfc, false).metrics;
+  EXPECT_FALSE(fitted.fell);
+  EXPECT_NEAR(fitted.rmse_deg, ours.rmse_deg, 1e-3 * ours.rmse_deg);
+  EXPECT_THROW(apply_override(s, "controller.initial=\"" +
+                                     write("7x7.fis", fis::write_fis(fisext::fit(sys, 7, 7).model)) + "\""),
+               std::exception); // AMLFC runs 5 x 5
 }
 
 } // namespace
