@@ -38,6 +38,10 @@ inline std::string controller_help() {
   return h;
 }
 
+/// The help of --controller(s) in the commands that take fis: (run, compare, sweep, report).
+inline constexpr const char* kFisHelp = "fis:PATH, a .fis/.fll with 2 inputs (e [deg], de [deg/s]) and 1 "
+                                        "output (U) that fuzzylite evaluates (docs/BASELINES.md)";
+
 /// The firmware image `amlfc pil` and `amlfc faults --pil` run: $AMLFC_FIRMWARE, else the build's.
 std::string default_firmware_image();
 /// --image, --qemu and --timeout of the commands that run the firmware, bound to `o` (the image

@@ -173,7 +173,8 @@ void add_fit(CLI::App& fis) {
     const auto range = sys.output();
     std::printf("amlfc fis fit: %s (%s) with %zux%zu Gaussian sets: %zu singletons on %s\n", o->in.c_str(),
                 sys.type().c_str(), n_e, n_de, n_e * n_de, o->out.c_str());
-    std::printf("  RMS error %.3g, max error %.3g in %s [its unit; its range %g..%g] at %s = %g, %s = %g\n", r.rms,
+    std::printf("  RMS error %.3g, max error %.3g of %s (in its unit; range %g..%g), the max at %s = %g, %s = %g\n",
+                r.rms,
                 r.max_abs, sys.output_name().c_str(), range.lo, range.hi, sys.input_name(0).c_str(), r.worst_x1,
                 sys.input_name(1).c_str(), r.worst_x2);
     std::printf("  over %zu check points (the fit grid and its midpoints)", r.points);

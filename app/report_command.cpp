@@ -44,7 +44,7 @@ void add_report_command(CLI::App& root) {
                                "Comma-separated scenario names or files (default: the five built-in)")
                    ->type_name("LIST");
   auto* ctl = cmd->add_option("--controllers", o->controllers,
-                              "Comma-separated: " + sim::controller_names())
+                              "Comma-separated: " + sim::controller_names() + ", or " + kFisHelp)
                   ->type_name("LIST")
                   ->capture_default_str();
   cmd->add_flag("--no-sweep", o->no_sweep,

@@ -26,7 +26,7 @@ void add_run_command(CLI::App& root) {
       ->type_name("NAME|FILE")
       ->capture_default_str();
   cmd->add_option("--controller", o->controller,
-                  controller_help())
+                  controller_help() + " Or " + kFisHelp)
       ->type_name("NAME")
       ->capture_default_str();
   cmd->add_option("--set", o->sets,

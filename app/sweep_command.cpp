@@ -208,7 +208,7 @@ void add_sweep_command(CLI::App& root) {
   cmd->add_option("--scenario", o->scenario, "A built-in scenario name or a .toml file")
       ->type_name("NAME|FILE");
   cmd->add_option("--controllers", o->controllers,
-                  "Comma-separated: " + sim::controller_names())
+                  "Comma-separated: " + sim::controller_names() + ", or " + kFisHelp)
       ->type_name("LIST");
   cmd->add_option("--vary", o->vary,
                   "A scenario key (as --set takes it) and its range: KEY=LO:HI:N points in a grid,\n"
