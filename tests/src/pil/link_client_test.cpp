@@ -73,7 +73,7 @@ TEST(LinkClient, FloatTwinOfEveryControllerStaysCloseToTheHostDoubleRun) {
   // supervisor only passes the duty on, since nothing faults in balance.
   s.supervisor.pushback_deg = 0;
   for (const char* name : {"amlfc", "fuzzy", "pid", "pid-tuned", "afsmc", "lqg"}) {
-    const auto kind = sim::parse_controller(name);
+    const auto kind = sim::parse_controller(name).kind;
     const auto f = run_local(s, kind);
     const auto d = sim::run(s, kind, true);
     ASSERT_EQ(f.samples.size(), d.samples.size()) << name;
@@ -92,7 +92,7 @@ TEST(LinkClient, EveryFaultScenarioEndsAsExpectedWithTheSupervisorOnTheTarget) {
   o.link.reply_timeout_s = 0.001;
   const auto target = sim::run_faults(
       sim::list_faults(), sim::ControllerKind::amlfc,
-      [&](const sim::Scenario& s, sim::ControllerKind k) { return run_on_target(s, k, o, false); });
+      [&](const sim::Scenario& s, const sim::ControllerChoice& k) { return run_on_target(s, k.kind, o, false); });
   const auto host = sim::run_faults(sim::list_faults(), sim::ControllerKind::amlfc);
   ASSERT_EQ(target.size(), 9u);
   ASSERT_EQ(host.size(), target.size());
