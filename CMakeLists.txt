@@ -41,16 +41,22 @@ find_package(Threads REQUIRED) # amlfc sweep runs on threads
 # Google Highway (libhwy-dev): the host's vector inference, src/fis/fis_simd.cpp, compiled for
 # every x86 instruction set and chosen at run time. The core never includes it.
 find_package(hwy REQUIRED)
+# fuzzylite (libfuzzylite-dev): evaluates a user's fis: controller (src/fisext) and is the oracle of
+# the tests and the benchmarks. cmake/Findfuzzylite.cmake makes its imported target.
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(fuzzylite REQUIRED)
 include(cmake/amlfc_library.cmake)
 include(cmake/embed_toml.cmake)
 
 amlfc_add_library(io) # the error type of bad input (file, line, what) and file helpers
 amlfc_add_library(fis PUBLIC amlfc::core PRIVATE hwy::hwy) # .fis/.fll files; Highway for the batch path
+# Any 2-input system, evaluated by fuzzylite, and the least-squares fit of AMLFC's form to one.
+amlfc_add_library(fisext PUBLIC amlfc::io amlfc::fis PRIVATE fuzzylite::fuzzylite Eigen3::Eigen)
 amlfc_add_library(model PUBLIC amlfc::core PRIVATE Eigen3::Eigen) # the twin: plant, sensors
 amlfc_add_library(design PUBLIC amlfc::model Eigen3::Eigen nlohmann_json::nlohmann_json) # LQR, LQG
 # Scenarios, the runner and what runs it; io is PUBLIC because its errors are sim's.
 amlfc_add_library(sim PUBLIC amlfc::design amlfc::io
-                      PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+                      PRIVATE amlfc::fis amlfc::fisext tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
 # scenarios/*.toml, scenarios/faults/*.toml and tuning/*.toml, compiled in so that `--scenario
 # NAME`, `amlfc faults` and `pid-tuned` need no file at run time.
 amlfc_embed_toml(amlfc_sim scenarios scenarios)
@@ -65,7 +71,7 @@ amlfc_add_library(report PUBLIC amlfc::sim amlfc::io nlohmann_json::nlohmann_jso
 find_package(CLI11 CONFIG REQUIRED)
 file(GLOB AMLFC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(amlfc ${AMLFC_APP_SOURCES})
-target_link_libraries(amlfc PRIVATE amlfc::fis amlfc::sim amlfc::tune amlfc::pil amlfc::report CLI11::CLI11)
+target_link_libraries(amlfc PRIVATE amlfc::fis amlfc::fisext amlfc::sim amlfc::tune amlfc::pil amlfc::report CLI11::CLI11)
 # CLI11 is header-only and every command's file includes it: compiled once as a precompiled header
 # instead of eleven times, which is most of what `make demo` spends on the command line's files.
 target_precompile_headers(amlfc PRIVATE <CLI/CLI.hpp>)
@@ -93,10 +99,6 @@ endif()
 # `amlfc pil` finds the image here unless told otherwise (--image, $AMLFC_FIRMWARE).
 target_compile_definitions(amlfc PRIVATE AMLFC_FIRMWARE_IMAGE="${AMLFC_FIRMWARE_IMAGE}")
 
-# fuzzylite (Debian libfuzzylite-dev) is the oracle of the tests and the benchmarks only.
-find_path(FUZZYLITE_INCLUDE_DIR fl/Headers.h)
-find_library(FUZZYLITE_LIBRARY NAMES fuzzylite)
-
 if(AMLFC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -119,7 +121,7 @@ configure_package_config_file(cmake/amlfcConfig.cmake.in ${CMAKE_CURRENT_BINARY_
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/amlfcConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/amlfcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/amlfcConfigVersion.cmake
-        DESTINATION ${AMLFC_CMAKE_DIR})
+              cmake/Findfuzzylite.cmake DESTINATION ${AMLFC_CMAKE_DIR})
 
 set(CPACK_PACKAGE_NAME amlfc)
 set(CPACK_PACKAGE_VENDOR "amlfc developers")
@@ -132,5 +134,5 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 # Depends: what the binary links (libc, libstdc++, toml++), found by dpkg-shlibdeps. The headers
 # of find_package(amlfc) also need the -dev packages find_dependency() looks for.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libtomlplusplus-dev, libeigen3-dev, nlohmann-json3-dev")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libtomlplusplus-dev, libeigen3-dev, nlohmann-json3-dev, libfuzzylite-dev")
 include(CPack)

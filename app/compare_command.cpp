@@ -27,7 +27,8 @@ void add_compare_command(CLI::App& root) {
          "Comma-separated scenario names or files; the group paper is the five built-in paper scenarios "
          "(the default), the group ride the ride scenarios (ride/NAME)")
       ->type_name("LIST");
-  cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
+  cmd->add_option("--controllers", o->controllers,
+                  "Comma-separated: " + sim::controller_names() + ", or " + kFisHelp)
       ->type_name("LIST")
       ->capture_default_str();
   cmd->add_flag("--json", o->json,
@@ -52,7 +53,7 @@ void add_compare_command(CLI::App& root) {
     if (!o->sweep.empty()) {
       const auto scen = o->scenarios.empty() ? std::vector<std::string>{"balance", "move_forward"}
                                              : sim::expand_scenarios(split_list(o->scenarios));
-      std::vector<sim::ControllerKind> ctl;
+      std::vector<sim::ControllerChoice> ctl;
       for (const auto& name : split_list(o->controllers)) ctl.push_back(sim::parse_controller(name));
       const auto sw = sim::rider_sweep(scen, ctl);
       std::printf("%s",
@@ -61,7 +62,7 @@ void add_compare_command(CLI::App& root) {
     }
     const auto scenarios =
         o->scenarios.empty() ? sim::list_scenarios() : sim::expand_scenarios(split_list(o->scenarios));
-    std::vector<sim::ControllerKind> controllers;
+    std::vector<sim::ControllerChoice> controllers;
     for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
     if (scenarios.empty() || controllers.empty())
       throw io::InputError("amlfc compare", 0, "give at least one scenario and one controller");
@@ -73,7 +74,7 @@ void add_compare_command(CLI::App& root) {
       for (const auto& row : result.runs)
         for (const auto& r : row) {
           const auto stem = std::filesystem::path(r.scenario).stem().string();
-          io::write_atomic((std::filesystem::path(o->out) / (stem + "_" + r.controller + ".csv")).string(),
+          io::write_atomic((std::filesystem::path(o->out) / (stem + "_" + sim::file_name_part(r.controller) + ".csv")).string(),
                            sim::to_csv(r));
         }
       // The table's numbers beside the runs, so that `amlfc report --from DIR` need not simulate.

@@ -60,7 +60,8 @@ void add_report_command(CLI::App& root) {
                    return d;
                  }())
           ->type_name("LIST");
-  auto* ctl = cmd->add_option("--controllers", o->controllers, "Comma-separated: " + sim::controller_names())
+  auto* ctl = cmd->add_option("--controllers", o->controllers,
+                              "Comma-separated: " + sim::controller_names() + ", or " + kFisHelp)
                   ->type_name("LIST")
                   ->capture_default_str();
   cmd->add_flag("--no-sweep", o->no_sweep,
@@ -75,7 +76,7 @@ void add_report_command(CLI::App& root) {
       const auto scenarios = sim::expand_scenarios(
           o->scenarios.empty() ? std::vector<std::string>(kDefault.begin(), kDefault.end())
                                : split_list(o->scenarios));
-      std::vector<sim::ControllerKind> controllers;
+      std::vector<sim::ControllerChoice> controllers;
       for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
       if (scenarios.empty() || controllers.empty())
         throw io::InputError("amlfc report", 0, "give at least one scenario and one controller");
