@@ -19,6 +19,29 @@ option(AMLFC_BUILD_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang)" OFF)
 
 set(AMLFC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast)
 
+# The Python module `amlfc` (python/, docs/PYTHON.md): pybind11 and numpy from Debian, for Debian's
+# own interpreter (another python3 may come first on PATH). A shared module links the static
+# libraries, so they are compiled position-independent when it is built. Off in an ASan build:
+# an interpreter that is not itself instrumented does not load an ASan-built extension.
+option(AMLFC_BUILD_PYTHON "Build the Python module amlfc into build/python (needs pybind11-dev, python3-dev)" ON)
+set(AMLFC_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python interpreter the module is built for and tested with")
+if(AMLFC_BUILD_PYTHON AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,]*address")
+  message(STATUS "AddressSanitizer build: the Python module and its tests are left out")
+  set(AMLFC_BUILD_PYTHON OFF)
+endif()
+if(AMLFC_BUILD_PYTHON)
+  set(Python_EXECUTABLE ${AMLFC_PYTHON})
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(WARNING "pybind11 or Python headers not found: no Python module (make deps installs them)")
+    set(AMLFC_BUILD_PYTHON OFF)
+  endif()
+endif()
+
 # --- libraries, along the arrows of docs/BUILDING.md -----------------------------------------
 # core (include/amlfc/core, include/amlfc/link): header-only, no heap, no exceptions, no I/O. Its
 # only include root is include/, which holds nothing of src/.
@@ -70,6 +93,10 @@ target_link_libraries(amlfc PRIVATE amlfc::fis amlfc::sim amlfc::tune amlfc::pil
 target_precompile_headers(amlfc PRIVATE <CLI/CLI.hpp>)
 target_compile_options(amlfc PRIVATE ${AMLFC_WARNINGS})
 install(TARGETS amlfc EXPORT amlfcTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(AMLFC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # --- firmware: the Cortex-M4F image for QEMU's mps2-an386 (docs/FIRMWARE.md) ------------------
 # Built as a separate CMake project with the cross toolchain file, whenever the host builds.

@@ -20,7 +20,7 @@ DEB_PACKAGES := cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libcli
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build amlfc demo test bench sanitize fuzz-build fuzz fuzz-merge format clean
+.PHONY: all deps build amlfc python demo test bench sanitize fuzz-build fuzz fuzz-merge format clean
 
 all: build
 
@@ -45,6 +45,11 @@ build: deps $(BUILD)/CMakeCache.txt
 amlfc: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS) --target amlfc
 
+# The Python module amlfc in $(BUILD)/python (docs/PYTHON.md): PYTHONPATH=$(BUILD)/python /usr/bin/python3.
+# The binary too: the module's tests compare with it.
+python: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS) --target amlfc_python amlfc
+
 # The main job: the five paper scenarios under the six controllers, as `amlfc compare` prints them.
 demo: amlfc
 	$(AMLFC) demo
@@ -53,17 +58,19 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: deps
-	cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release -DAMLFC_BUILD_TESTS=OFF -DAMLFC_BUILD_BENCH=ON
+	cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release -DAMLFC_BUILD_TESTS=OFF -DAMLFC_BUILD_BENCH=ON \
+	      -DAMLFC_BUILD_PYTHON=OFF
 	cmake --build $(BENCH_BUILD) -j $(JOBS)
 	$(BENCH_BUILD)/bench/amlfc_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 # The whole test suite built with GCC's AddressSanitizer and UndefinedBehaviorSanitizer: the first
 # report fails its test. fuzzylite (the oracle) is Debian's uninstrumented library, which ASan
-# tolerates; the Cortex-M4F check is a cross-compile and runs no sanitizer.
+# tolerates; the Cortex-M4F check is a cross-compile and runs no sanitizer. The Python module and its
+# tests are left out: Debian's interpreter, not instrumented, does not load an ASan-built extension.
 SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-	      -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)"
+	      -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" -DAMLFC_BUILD_PYTHON=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:strict_init_order=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)
@@ -77,7 +84,7 @@ FUZZERS      := fis scenario controller
 FUZZ_FLAGS    = -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
 fuzz-build: deps
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
-	      -DAMLFC_BUILD_TESTS=OFF -DAMLFC_BUILD_FUZZ=ON
+	      -DAMLFC_BUILD_TESTS=OFF -DAMLFC_BUILD_FUZZ=ON -DAMLFC_BUILD_PYTHON=OFF
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
 
 fuzz: fuzz-build
@@ -111,6 +118,13 @@ clean:
 # The cluster recipes' tests (tests/cluster, run by ctest): a one-node Slurm with its munge, and
 # GNU parallel.
 DEB_PACKAGES += slurm-wlm munge parallel
+
+# The Python module (python/, tests/python, docs/PYTHON.md): pybind11 and numpy for the module,
+# pytest for its tests, Jupyter's nbconvert, nbclient and kernel with matplotlib for the notebook
+# test, venv, pip, setuptools and wheel for the install test. All for Debian's /usr/bin/python3.
+DEB_PACKAGES += pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest jupyter-nbconvert \
+                python3-nbclient python3-ipykernel python3-matplotlib python3-venv python3-pip \
+                python3-setuptools python3-wheel
 
 # The report's browser test (tests/browser, run by ctest): Debian's Chromium, and playwright-core
 # from npm. Node.js 20+ with its npm must be on the machine already (here it does not come from

@@ -124,3 +124,19 @@ foreach(recipe slurm parallel)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cluster/${recipe}_test.sh $<TARGET_FILE:amlfc> ${PROJECT_SOURCE_DIR}/README.md)
   set_tests_properties(cluster_${recipe} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
+
+# The Python module (tests/python, pytest): one ctest per file, with the module of build/python
+# and the binary it is compared with. Not registered without the module: an ASan build leaves it
+# out (CMakeLists.txt), and so does -DAMLFC_BUILD_PYTHON=OFF. No cache or bytecode is written
+# into the source tree.
+if(TARGET amlfc_python)
+  file(GLOB AMLFC_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t ${AMLFC_PYTHON_TESTS})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python_${name}
+      COMMAND ${AMLFC_PYTHON} -m pytest -q -p no:cacheprovider --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/python ${t}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AMLFC_BINARY=$<TARGET_FILE:amlfc>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

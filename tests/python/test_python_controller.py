@@ -1,0 +1,91 @@
+"""A Python callable as the controller in the twin."""
+
+import math
+
+import numpy as np
+import pytest
+
+import amlfc
+
+
+KP, KD = 0.4, 0.05  # [1/deg], [1/(deg/s)]
+PID_AS_PD = {"pid.kp": KP, "pid.ki": 0, "pid.kd": KD}
+
+
+def pd(obs, kp=KP, kd=KD):
+    """A PD law on the error and its rate, clamped to +-1 as the built-in PID is."""
+    return max(-1.0, min(1.0, kp * obs.e_deg + kd * obs.de_dps))
+
+
+@pytest.mark.parametrize("scenario", ["balance", "nonzero_initial", "robustness"])
+def test_a_python_pd_balances_the_vehicle(scenario):
+    r = amlfc.run(scenario, controller=pd)
+    assert r.controller == "pd"
+    assert not r.metrics["fell"] and r.metrics["final_state"] == "running" and r.metrics["invalid_outputs"] == 0
+    assert r.metrics["rmse_deg"] < 0.5 and r.metrics["peak_theta_deg"] < 6
+
+
+@pytest.mark.parametrize("scenario", ["balance", "move_forward"])
+def test_it_is_the_built_in_pid_with_the_same_gains_and_no_integral(scenario):
+    # The same loop, sensors, supervisor and drive: the same run, sample for sample.
+    mine = amlfc.run(scenario, controller=pd)
+    builtin = amlfc.run(scenario, "pid", set=PID_AS_PD)
+    assert {**mine.metrics, "controller": "pid"} == builtin.metrics
+    for name, column in builtin.samples.items():
+        np.testing.assert_array_equal(mine.samples[name], column, err_msg=name)
+
+
+def test_observations_are_what_the_csv_records():
+    seen, keys = [], []
+
+    def probe(obs):
+        keys[:] = obs.keys()
+        seen.append([obs.t_s, obs.e_deg, obs["de_dps"], obs.theta_deg, obs.rate_dps, obs.ref_deg, obs.v_mps])
+        return pd(obs)
+
+    r = amlfc.run("move_forward", controller=probe)
+    s = r.samples
+    got = np.array(seen)
+    for k, col in enumerate(["t_s", "e_deg", "de_dps", "theta_meas_deg", "rate_meas_dps", "ref_deg", "v_mps"]):
+        np.testing.assert_allclose(got[:, k], s[col], rtol=1e-9, atol=1e-9, err_msg=col)
+    assert keys == ["t_s", "e_deg", "de_dps", "theta_deg", "rate_dps", "ref_deg", "v_mps"]
+
+
+def test_an_exception_stops_the_run_and_propagates():
+    class Broken(Exception):
+        pass
+
+    calls = []
+
+    def fails(obs):
+        calls.append(obs.t_s)
+        if obs.t_s >= 1.0:
+            raise Broken("sensor model diverged")
+        return pd(obs)
+
+    with pytest.raises(Broken, match="sensor model diverged"):
+        amlfc.run("balance", controller=fails)
+    assert calls[-1] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("bad", [None, "0.5", [0.1]])
+def test_a_non_number_stops_the_run(bad):
+    with pytest.raises(TypeError, match="not a number"):
+        amlfc.run("balance", controller=lambda obs: bad)
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf])
+def test_nan_is_an_invalid_output_the_supervisor_stops(bad):
+    r = amlfc.run("balance", controller=lambda obs: bad if obs.t_s >= 2 else pd(obs))
+    m = r.metrics
+    assert m["fault"] == "controller output invalid" and m["fault_t_s"] == pytest.approx(2.0)
+    assert m["final_state"] == "fault" and m["invalid_outputs"] > 0
+    after = r.samples["t_s"] >= 2
+    assert np.all(r.samples["duty"][after] == 0) and np.all(r.samples["valid"][after] == 0)
+
+
+def test_numpy_numbers_and_compare():
+    r = amlfc.run("balance", controller=lambda obs: np.float32(pd(obs)), samples=False)
+    assert not r.metrics["fell"]
+    c = amlfc.compare(["balance"], ["pid", pd])
+    assert set(c.metrics["balance"]) == {"pid", "pd"} and "pd" in c.text

@@ -1,0 +1,77 @@
+"""run/compare/sweep against the command line: the same metrics and samples, field for field."""
+
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+
+import amlfc
+from conftest import cli
+
+
+@pytest.mark.parametrize("scenario,controller", [("balance", "amlfc"), ("robustness", "lqg"),
+                                                 ("parameter_uncertainty", "fuzzy"), ("faults/inclinometer_nan_burst", "pid")])
+def test_run_matches_cli(tmp_path, scenario, controller):
+    out = tmp_path / "run.csv"
+    _, stdout, _ = cli("run", "--scenario", scenario, "--controller", controller, "--json", "--out", str(out))
+    r = amlfc.run(scenario, controller)
+    assert r.metrics == json.loads(stdout)
+    rows = list(csv.reader(io.StringIO(out.read_text())))
+    header, values = rows[0], np.array(rows[1:], dtype=float)
+    assert list(r.samples) == header
+    for k, name in enumerate(header):
+        np.testing.assert_array_equal(r.samples[name], values[:, k], err_msg=name)
+    assert r.csv == out.read_text()
+
+
+def test_set_and_seed_match_cli():
+    _, stdout, _ = cli("run", "--scenario", "balance", "--controller", "pid", "--json", "--set",
+                       "vehicle.rider_mass_kg=80", "--set", "scenario.seed=7", "--set", "drive.mode=\"current\"")
+    r = amlfc.run("balance", "pid", set={"vehicle.rider_mass_kg": 80, "drive.mode": "current"}, seed=7, samples=False)
+    assert r.metrics == json.loads(stdout)
+    assert amlfc.run("balance", "pid", seed=7, samples=False).metrics != amlfc.run("balance", "pid", samples=False).metrics
+
+
+def test_samples_have_units_and_one_row_per_control_instant():
+    r = amlfc.run("balance", "amlfc")
+    t = r.samples["t_s"]
+    assert len(t) == 4001  # 20 s at 200 Hz, both ends
+    np.testing.assert_allclose(np.diff(t), 0.005, rtol=1e-6)
+    for name in ("theta_deg", "duty", "e_deg", "de_dps", "u"):
+        assert r.samples[name].shape == t.shape
+
+
+def test_lists_match_cli():
+    _, stdout, _ = cli("run", "--list")
+    assert amlfc.scenarios() == stdout.split()
+    assert list(amlfc.controllers()) == ["amlfc", "fuzzy", "pid", "afsmc", "lqg", "pid-tuned"]
+
+
+def test_compare_matches_cli(tmp_path):
+    _, stdout, _ = cli("compare", "--scenarios", "balance,robustness", "--controllers", "amlfc,pid", "--seeds", "2",
+                       "--json")
+    c = amlfc.compare(["balance", "robustness"], ["amlfc", "pid"], seeds=2)
+    assert c.metrics == json.loads(stdout)["scenarios"]
+    assert "Table 2" in c.text
+    # The path that also takes callables gives the built-ins the same cells.
+    mixed = amlfc.compare(["balance", "robustness"], ["amlfc", "pid", lambda obs: 0.0], seeds=2)
+    for s in ("balance", "robustness"):
+        for name in ("amlfc", "pid"):
+            assert mixed.metrics[s][name] == c.metrics[s][name]
+
+
+def test_sweep_matches_cli(tmp_path):
+    out = tmp_path / "sweep.jsonl"
+    cli("sweep", "--scenario", "balance", "--controllers", "amlfc,pid", "--vary", "vehicle.rider_mass_kg=60:120:3",
+        "--seed", "3", "--out", str(out))
+    sw = amlfc.sweep("balance", {"vehicle.rider_mass_kg": (60, 120, 3)}, controllers=["amlfc", "pid"], seed=3,
+                     threads=2)
+    # The CLI appends rows as threads finish them; the module keeps them in row order.
+    header, *rows = out.read_text().splitlines()
+    rows.sort(key=lambda line: json.loads(line)["row"])
+    assert sw.text == "\n".join([header, *rows]) + "\n"
+    _, summary, _ = cli("sweep", "summary", str(out), "--json")
+    assert sw.summary == json.loads(summary)
+    np.testing.assert_array_equal(sw.column("vehicle.rider_mass_kg"), [60, 90, 120])
