@@ -51,7 +51,7 @@ void add_compare_command(CLI::App& root) {
     if (!o->sweep.empty()) {
       const auto scen = o->scenarios.empty() ? std::vector<std::string>{"balance", "move_forward"}
                                              : split_list(o->scenarios);
-      std::vector<sim::ControllerKind> ctl;
+      std::vector<sim::ControllerChoice> ctl;
       for (const auto& name : split_list(o->controllers)) ctl.push_back(sim::parse_controller(name));
       const auto sw = sim::rider_sweep(scen, ctl);
       std::printf("%s",
@@ -59,7 +59,7 @@ void add_compare_command(CLI::App& root) {
       return;
     }
     const auto scenarios = o->scenarios.empty() ? sim::list_scenarios() : split_list(o->scenarios);
-    std::vector<sim::ControllerKind> controllers;
+    std::vector<sim::ControllerChoice> controllers;
     for (const auto& name : split_list(o->controllers)) controllers.push_back(sim::parse_controller(name));
     if (scenarios.empty() || controllers.empty())
       throw io::InputError("amlfc compare", 0, "give at least one scenario and one controller");

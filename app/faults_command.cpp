@@ -41,8 +41,13 @@ void add_faults_command(CLI::App& root) {
     const auto kind = sim::parse_controller(o->controller);
     sim::FaultRunner runner;
     if (o->pil) {
-      runner = [o](const sim::Scenario& s, sim::ControllerKind k) {
-        return pil::run_on_target(s, k, o->target, true);
+      if (kind.kind == sim::ControllerKind::fis)
+        throw io::InputError("--controller", 0,
+                             "'" + o->controller +
+                                 "' runs on the host only: the serial link carries the built-in "
+                                 "controllers, not a U computed outside the chain (use amlfc run)");
+      runner = [o](const sim::Scenario& s, const sim::ControllerChoice& k) {
+        return pil::run_on_target(s, k.kind, o->target, true);
       };
     }
     const auto rows = sim::run_faults(o->files.empty() ? sim::list_faults() : o->files, kind, runner);

@@ -6,6 +6,7 @@
 
 #include "design/lqg_design.hpp"
 #include "io/io.hpp"
+#include "sim/external.hpp"
 #include "sim/tuning.hpp"
 
 namespace amlfc::sim {
@@ -42,17 +43,29 @@ std::vector<ControllerKind> all_controllers() {
   return v;
 }
 
-ControllerKind parse_controller(const std::string& name) {
+ControllerChoice parse_controller(const std::string& name) {
   for (const auto& c : kControllers)
     if (name == c.name) return c.kind;
   if (name == "lqr") return ControllerKind::lqg; // its name before the estimator made it an LQG
-  throw io::InputError("--controller", 0, "'" + name + "' is not a controller: use " + controller_names());
+  if (name.starts_with(kFisPrefix)) {
+    ControllerChoice c{ControllerKind::fis, name.substr(std::string_view(kFisPrefix).size())};
+    if (c.path.empty())
+      throw io::InputError("--controller", 0, "'fis:' needs a file: fis:PATH.fis or fis:PATH.fll");
+    fis_system(c.path); // read and checked now, before anything runs or is written
+    return c;
+  }
+  throw io::InputError("--controller", 0,
+                       "'" + name + "' is not a controller: use " + controller_names() + " or fis:PATH");
 }
 
 const char* to_string(ControllerKind k) {
   for (const auto& c : kControllers)
     if (c.kind == k) return c.name;
-  return "?";
+  return k == ControllerKind::fis ? "fis" : "?";
+}
+
+std::string to_string(const ControllerChoice& c) {
+  return c.kind == ControllerKind::fis ? kFisPrefix + c.path : to_string(c.kind);
 }
 
 std::string controller_names(const char* sep) {
@@ -94,6 +107,7 @@ ChainSetup chain_setup(const Scenario& s, ControllerKind k) {
   core::ChainConfig<double>& c = out.config;
   for (const auto& info : kControllers)
     if (info.kind == k) c.controller = info.id;
+  if (k == ControllerKind::fis) c.controller = ControllerId::external; // its U comes from the file
   c.amlfc = s.amlfc;
   if (k == ControllerKind::pid_tuned) {
     static const core::PidParams<double> tuned = tuned_pid_params(); // parsed once

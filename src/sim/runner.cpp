@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/external.hpp"
 
 namespace amlfc::sim {
 namespace {
@@ -239,12 +240,14 @@ private:
 } // namespace
 
 LocalChain::LocalChain(const ChainSetup& setup) {
+  if (setup.config.controller == core::ControllerId::external)
+    throw std::invalid_argument("an external controller runs in an ExternalChain, which asks it for U");
   const auto r = setup.lqg ? chain_.configure(setup.config, *setup.lqg) : chain_.configure(setup.config);
   if (r != core::ChainResult::ok)
     throw std::invalid_argument("the control chain refused the scenario's configuration");
 }
 
-ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
+core::ChainInput<double> chain_input(const ControlInput& in) {
   core::ChainInput<double> ci;
   ci.theta_deg = in.reading.theta_deg;
   ci.rate_dps = in.reading.rate_dps;
@@ -255,11 +258,15 @@ ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
   ci.y_err_m = in.y_err_m;
   ci.v_mps = in.v_mps;
   ci.rider_present = in.rider_present;
-  const core::ChainOutput<double> r = chain_.step(ci);
+  return ci;
+}
+
+ControlReply chain_step(core::ControlChain<double>& chain, const core::ChainInput<double>& ci, Sample& row) {
+  const core::ChainOutput<double> r = chain.step(ci);
   row.beta_m = r.beta_m;
   row.beta_v = r.beta_v;
   row.p_e = r.p_e;
-  if (const auto* sys = chain_.sets()) {
+  if (const auto* sys = chain.sets()) {
     for (std::size_t k = 0; k < Sample::n_e; ++k) {
       row.e_mean[k] = sys->e.mean[k];
       row.e_width[k] = sys->e.width[k];
@@ -273,12 +280,18 @@ ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
           r.safety.theta_ref_offset_deg};
 }
 
+ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
+  return chain_step(chain_, chain_input(in), row);
+}
+
 void LocalChain::parameter_fault() { chain_.parameter_fault(); }
 
-RunResult run(const Scenario& s, ControllerKind kind, bool record_samples, ControlPort* port) {
-  RunResult res{s.name, to_string(kind), {}, {}};
+RunResult run(const Scenario& s, const ControllerChoice& controller, bool record_samples, ControlPort* port) {
+  RunResult res{s.name, to_string(controller), {}, {}};
   std::optional<LocalChain> local;
-  if (!port) port = &local.emplace(chain_setup(s, kind));
+  std::unique_ptr<ControlPort> fis;
+  if (!port && controller.kind == ControllerKind::fis) port = (fis = fis_port(s, controller.path)).get();
+  if (!port) port = &local.emplace(chain_setup(s, controller.kind));
   Loop(s, record_samples, *port, res).run();
   return res;
 }

@@ -10,6 +10,8 @@
 /// The errors are e = theta_ref - theta and de = theta'_ref - theta' with the gyro's rate
 /// (docs/CONVENTIONS.md); the controllers' outputs become a duty as docs/CONVENTIONS.md says:
 /// duty = -k_out U for the model-free ones, -u_c / supply for AFSMC's volts, the LQG's duty as it is.
+/// An external controller (ControllerId::external) is a U computed outside the chain, handed in
+/// with the readings and treated as AMLFC's: valid if finite, duty = -k_out U.
 
 #include <cmath>
 #include <cstdint>
@@ -65,7 +67,15 @@ template <typename T> struct ChainInput {
   T v_mps = T(0);         // [m/s] y', the wheel encoder
   bool rider_present = false; // the footpad switch
   bool late = false;          // control instants were skipped: a missed deadline
+  T u_external = T(0);        // [-] external only: U computed outside, in AMLFC's normalised units
 };
+
+/// The controllers' inputs, e = theta_ref - theta and de = theta'_ref - theta' (docs/CONVENTIONS.md):
+/// the one place they are computed, so that an external controller gets exactly what ours get.
+template <typename T> struct ChainErrors { T e_deg, de_dps; };
+template <typename T> constexpr ChainErrors<T> chain_errors(const ChainInput<T>& in) {
+  return {in.ref_deg - in.theta_deg, in.ref_rate_dps - in.rate_dps};
+}
 
 /// What one step gives: the motor command, and what a log records.
 template <typename T> struct ChainOutput {
@@ -152,7 +162,8 @@ public:
 
   /// Takes a configuration; on anything but ok nothing changes (the previous one, if any, stays).
   ChainResult configure(const ChainConfig<T>& c) {
-    if (c.controller < ControllerId::amlfc || c.controller > ControllerId::lqg) return ChainResult::unknown_controller;
+    if (c.controller < ControllerId::amlfc || c.controller > ControllerId::external)
+      return ChainResult::unknown_controller;
     if (!valid_common(c)) return ChainResult::bad_config;
     switch (c.controller) {
     case ControllerId::amlfc:
@@ -178,6 +189,7 @@ public:
       if (!valid_limits(slot_.lqg.p)) return ChainResult::bad_config;
       slot_.lqg.s = {};
       break;
+    case ControllerId::external: break; // nothing held: its U comes with each input
     }
     id_ = c.controller;
     ts_s_ = c.control_period_s;
@@ -220,9 +232,9 @@ public:
       out.u.status = Status::bad_parameters;
       return out;
     }
-    const T e = in.ref_deg - in.theta_deg, de = in.ref_rate_dps - in.rate_dps;
+    const ChainErrors<T> err = chain_errors(in);
     const std::uint32_t c0 = clock();
-    out.u = controller_step(in, e, de, out);
+    out.u = controller_step(in, err.e_deg, err.de_dps, out);
     out.controller_cycles = clock() - c0;
     SupervisorInput<T> si;
     si.enable = true;
@@ -305,8 +317,11 @@ private:
       // The readings in SI, and theta_ref as e + theta (to rounding): the LQG tracks the shared outer
       // loop's lean, which eq. 23 measures every controller against.
       return core::step(slot_.lqg.p, slot_.lqg.s,
-                        LqgInput<T>{in.theta_deg / deg_per_rad, in.rate_dps / deg_per_rad, in.y_err_m, in.v_mps,
-                                    (e + in.theta_deg) / deg_per_rad});
+                        LqgInput<T>{in.theta_deg / deg_per_rad, in.rate_dps / deg_per_rad, in.y_err_m,
+                                    in.v_mps, (e + in.theta_deg) / deg_per_rad});
+    case ControllerId::external: // not finite: the invalid-output path (motor off, supervisor fault)
+      if (std::isfinite(in.u_external)) return {in.u_external, Status::ok};
+      return {T(0), Status::non_finite_output};
     }
     return {T(0), Status::bad_parameters};
   }

@@ -90,6 +90,7 @@ inline bool valid(const LinkSetup& l) { return core::valid(l.tilt) && core::vali
 inline const char* not_carried(const core::ChainConfig<float>& want) {
   const core::ChainConfig<float> got = chain_config(to_config(want, LinkSetup{}));
   const core::ControllerId id = want.controller;
+  if (id == core::ControllerId::external) return "an external controller (its U is computed on the host)";
   const bool fuzzy = id == core::ControllerId::amlfc || id == core::ControllerId::fuzzy;
   if (fuzzy && !(got.amlfc.initial == want.amlfc.initial)) return "the fuzzy sets and rule table";
   if (id == core::ControllerId::amlfc &&
