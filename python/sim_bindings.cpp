@@ -41,7 +41,7 @@ py::tuple samples_of(const sim::RunResult& r) {
   return py::make_tuple(names, table);
 }
 
-/// A controller given from Python: a name of the table, or a callable fn(obs) -> U.
+/// A controller given from Python: a name of the table or fis:PATH, or a callable fn(obs) -> U.
 struct ControllerSpec {
   std::string name;
   py::object fn; // None for a built-in
@@ -49,26 +49,25 @@ struct ControllerSpec {
 
 ControllerSpec controller_spec(const py::handle& c, std::size_t index) {
   if (py::isinstance<py::str>(c)) {
-    const auto name = c.cast<std::string>();
-    return {sim::to_string(sim::parse_controller(name)), py::none()};
+    return {sim::to_string(sim::parse_controller(c.cast<std::string>())), py::none()};
   }
   if (!PyCallable_Check(c.ptr()))
-    throw py::type_error("controller: a name (" + sim::controller_names() + ") or a callable fn(obs) -> u");
+    throw py::type_error("controller: a name (" + sim::controller_names() +
+                         ", fis:PATH) or a callable fn(obs) -> u");
   std::string name = py::hasattr(c, "__name__") ? py::str(c.attr("__name__")).cast<std::string>() : "python";
   if (name == "<lambda>") name = "python" + (index ? std::to_string(index) : "");
   return {name, py::reinterpret_borrow<py::object>(c)};
 }
 
-/// One run: a built-in with the GIL released, a callable under it.
+/// One run: a built-in (or fis:) with the GIL released, a callable under it.
 sim::RunResult run_one(const sim::Scenario& s, const ControllerSpec& c, bool record) {
   if (c.fn.is_none()) {
+    const auto choice = sim::parse_controller(c.name);
     py::gil_scoped_release release;
-    return sim::run(s, sim::parse_controller(c.name), record);
+    return sim::run(s, choice, record);
   }
-  auto port = make_python_port(c.fn, s);
-  auto r = sim::run(s, sim::ControllerKind::pid, record, port.get()); // the kind only names the run
-  r.controller = c.name;
-  return r;
+  PythonController controller(c.fn);
+  return sim::run_external(s, controller, c.name, record);
 }
 
 sim::RunResult run(const std::string& scenario, const py::object& controller,
@@ -112,7 +111,7 @@ std::string compare_cells(const std::vector<std::string>& scenarios, const py::l
 /// The built-in comparison: its JSON and Table 2's text (sim::comparison_text).
 py::tuple compare_builtin(const std::vector<std::string>& scenarios, const std::vector<std::string>& names,
                           int seeds) {
-  std::vector<sim::ControllerKind> kinds;
+  std::vector<sim::ControllerChoice> kinds;
   for (const auto& n : names) kinds.push_back(sim::parse_controller(n));
   py::gil_scoped_release release;
   const auto c = sim::compare(scenarios, kinds, false, seeds);
@@ -128,7 +127,8 @@ py::tuple sweep(const std::string& scenario, const std::vector<std::string>& nam
   sim::SweepSpec spec;
   spec.scenario = scenario;
   for (const auto& n : names) spec.controllers.push_back(sim::parse_controller(n));
-  if (spec.controllers.empty()) spec.controllers = sim::all_controllers();
+  if (spec.controllers.empty())
+    for (auto k : sim::all_controllers()) spec.controllers.push_back(k);
   spec.sets = sets;
   for (const auto& v : vary) spec.vary.push_back(sim::parse_vary(v, samples > 0));
   spec.samples = samples;

@@ -1,11 +1,13 @@
 """A Python callable as the controller in the twin."""
 
+import json
 import math
 
 import numpy as np
 import pytest
 
 import amlfc
+from conftest import cli, cli_error
 
 
 KP, KD = 0.4, 0.05  # [1/deg], [1/(deg/s)]
@@ -48,7 +50,8 @@ def test_observations_are_what_the_csv_records():
     got = np.array(seen)
     for k, col in enumerate(["t_s", "e_deg", "de_dps", "theta_meas_deg", "rate_meas_dps", "ref_deg", "v_mps"]):
         np.testing.assert_allclose(got[:, k], s[col], rtol=1e-9, atol=1e-9, err_msg=col)
-    assert keys == ["t_s", "e_deg", "de_dps", "theta_deg", "rate_dps", "ref_deg", "v_mps"]
+    assert keys == ["t_s", "e_deg", "de_dps", "theta_deg", "rate_dps", "ref_deg", "ref_rate_dps", "y_err_m", "v_mps",
+                    "rider_present"]
 
 
 def test_an_exception_stops_the_run_and_propagates():
@@ -89,3 +92,23 @@ def test_numpy_numbers_and_compare():
     assert not r.metrics["fell"]
     c = amlfc.compare(["balance"], ["pid", pd])
     assert set(c.metrics["balance"]) == {"pid", "pd"} and "pd" in c.text
+
+
+def test_a_fis_file_runs_as_the_cli_runs_it(tmp_path):
+    # --controller fis:PATH from Python: the same run as the command line's.
+    path = tmp_path / "mine.fis"
+    amlfc.FuzzySystem.default().save(str(path))
+    _, stdout, _ = cli("run", "--scenario", "nonzero_initial", "--controller", f"fis:{path}", "--json")
+    r = amlfc.run("nonzero_initial", f"fis:{path}")
+    assert r.metrics == json.loads(stdout) and r.controller == f"fis:{path}"
+    c = amlfc.compare(["balance"], ["fuzzy", f"fis:{path}"])
+    assert set(c.metrics["balance"]) == {"fuzzy", f"fis:{path}"}
+
+
+def test_a_bad_fis_file_raises_the_cli_message(tmp_path):
+    path = tmp_path / "three_inputs.fis"
+    path.write_text("not a fuzzy system\n")
+    want = cli_error("run", "--controller", f"fis:{path}")
+    with pytest.raises(amlfc.InputError) as info:
+        amlfc.run("balance", f"fis:{path}")
+    assert str(info.value) == want
