@@ -33,18 +33,29 @@ def main():
         print(f"FuzzySystem.eval, {n:,} points, path {path}: {t * 1e3:.1f} ms, {n / t / 1e6:.1f} M points/s, "
               f"{t / n * 1e9:.1f} ns/point")
 
+    t = median_s(lambda: [fs.eval(0.5, 2.0) for _ in range(10_000)])
+    print(f"FuzzySystem.eval, one point (two floats): {t / 10_000 * 1e6:.2f} us per call")
+
+    # The Python PD law and the built-in PID with the same gains and no integral make the same run,
+    # step for step (tests/python/test_python_controller.py), so the difference is the Python side.
     def pd(obs):
-        return max(-1.0, min(1.0, 0.2 * obs.e_deg + 0.2 * obs.de_dps))
+        return max(-1.0, min(1.0, 0.4 * obs.e_deg + 0.05 * obs.de_dps))
 
-    def zero(obs):
-        return 0.0
+    def pd_dict(obs):
+        return max(-1.0, min(1.0, 0.4 * obs["e_deg"] + 0.05 * obs["de_dps"]))
 
-    steps = 4001  # 20 s at 200 Hz
-    builtin = median_s(lambda: amlfc.run("balance", "pid", set={"pid.ki": 0}, samples=False))
-    for name, fn in (("the PD law", pd), ("return 0.0", zero)):
-        t = median_s(lambda: amlfc.run("balance", controller=fn, set={"pid.ki": 0}, samples=False))
-        print(f"balance, 20 s, Python controller ({name}): {t * 1e3:.1f} ms per run; built-in PID {builtin * 1e3:.1f} ms; "
-              f"overhead {(t - builtin) / steps * 1e6:.2f} us per control step")
+    steps = 4001  # 20 s at 200 Hz, both ends
+    builtin = median_s(lambda: amlfc.run("balance", "pid", set={"pid.kp": 0.4, "pid.ki": 0, "pid.kd": 0.05},
+                                         samples=False))
+    print(f"balance, 20 s, built-in PID (kp 0.4, kd 0.05, ki 0): {builtin * 1e3:.1f} ms per run")
+    for name, fn in (("obs.e_deg", pd), ('obs["e_deg"]', pd_dict)):
+        t = median_s(lambda: amlfc.run("balance", controller=fn, samples=False))
+        kept = []
+        amlfc.run("balance", controller=lambda o: kept.append(o) or pd(o), samples=False)
+        law = median_s(lambda: [fn(o) for o in kept])
+        print(f"balance, 20 s, the same law in Python ({name}): {t * 1e3:.1f} ms per run, "
+              f"{(t - builtin) / steps * 1e6:.2f} us per control step more, of which the law itself "
+              f"{law / len(kept) * 1e6:.2f} us")
 
 
 if __name__ == "__main__":
