@@ -42,7 +42,11 @@ void bind_observation(py::module_& m) {
              return k;
            })
       .def("__getitem__",
-           [](const sim::Observation& o, const std::string& key) { return py::cast(o).attr(key.c_str()); })
+           [](const sim::Observation& o, const std::string& key) -> py::object {
+             for (const char* f : kFields)
+               if (key == f) return py::cast(o).attr(f);
+             throw py::key_error(key);
+           })
       .def("__repr__", [](const sim::Observation& o) {
         std::string s = "Observation(";
         for (const char* f : kFields)

@@ -161,17 +161,19 @@ def _rmse_text(metrics):
 def compare(scenarios=None, controllers=None, seeds=1):
     """Runs every scenario with every controller (names or callables, as ``run`` takes them), on
     each scenario's seed and the next ``seeds - 1``, as ``amlfc compare --seeds N``.
-    scenarios: names (default: the five of the paper, as ``amlfc compare``); controllers: default
-    all the built-in ones. Returns a :class:`Comparison`."""
+    scenarios: names or files (default: the built-in ones, as ``amlfc compare``); controllers:
+    default all the built-in ones. Returns a :class:`Comparison`."""
     if scenarios is None:
-        scenarios = ["balance", "nonzero_initial", "move_forward", "parameter_uncertainty", "robustness"]
+        scenarios = list(_amlfc.scenarios())
     elif isinstance(scenarios, str):
         scenarios = [scenarios]
     if controllers is None:
         controllers = [n for n, _ in _amlfc.controllers()]
     elif isinstance(controllers, str) or callable(controllers):
         controllers = [controllers]
-    controllers = list(controllers)
+    controllers, scenarios = list(controllers), list(scenarios)
+    if not scenarios or not controllers:
+        raise InputError("amlfc.compare: give at least one scenario and one controller")
     if all(isinstance(c, str) for c in controllers):
         data, text = _amlfc.compare_builtin(list(scenarios), controllers, int(seeds))
         return Comparison(_json.loads(data), text)

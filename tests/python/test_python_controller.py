@@ -46,6 +46,8 @@ def test_observations_are_what_the_csv_records():
         return pd(obs)
 
     r = amlfc.run("move_forward", controller=probe)
+    with pytest.raises(KeyError):
+        amlfc.run("balance", controller=lambda obs: obs["theta"])
     s = r.samples
     got = np.array(seen)
     for k, col in enumerate(["t_s", "e_deg", "de_dps", "theta_meas_deg", "rate_meas_dps", "ref_deg", "v_mps"]):

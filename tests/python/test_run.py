@@ -62,6 +62,16 @@ def test_compare_matches_cli(tmp_path):
             assert mixed.metrics[s][name] == c.metrics[s][name]
 
 
+def test_compare_defaults_are_the_clis():
+    _, stdout, _ = cli("compare", "--json")
+    c = amlfc.compare()
+    assert c.metrics == json.loads(stdout)["scenarios"]
+    _, text, _ = cli("compare")
+    assert c.text == text
+    with pytest.raises(amlfc.InputError, match="at least one scenario"):
+        amlfc.compare([], ["pid"])
+
+
 def test_sweep_matches_cli(tmp_path):
     out = tmp_path / "sweep.jsonl"
     cli("sweep", "--scenario", "balance", "--controllers", "amlfc,pid", "--vary", "vehicle.rider_mass_kg=60:120:3",
