@@ -34,6 +34,9 @@ target_compile_definitions(amlfc_fw PRIVATE AMLFC_UNROLL_LOOPS)
 # of the paper's text; docs/CONTROLLER.md) stay on the host: 1 KB of flash. A config that asks
 # for it is refused (bad_config).
 target_compile_definitions(amlfc_fw PRIVATE AMLFC_WITHOUT_PAPER_LITERAL)
+# AMLFC_CAPPED_RATE_ONLY: the learning-rate rules other than the default capped one (the
+# plant-gain estimate's least squares; docs/CONTROLLER.md) stay on the host, like paper_literal.
+target_compile_definitions(amlfc_fw PRIVATE AMLFC_CAPPED_RATE_ONLY)
 # The core's freestanding rules (docs/ARCHITECTURE.md), and -ffp-contract=off: GCC would otherwise fuse
 # a*b+c into the FPU's VFMA, which rounds once where the host (x86-64 without FMA) rounds twice,
 # and the float results of target and host would part for no reason but that.

@@ -22,6 +22,13 @@ Metrics mean_metrics(const std::vector<Metrics>& runs) {
     m.invalid_outputs += r.invalid_outputs;
     m.simulated_s += r.simulated_s;
   }
+  // AMLFC's rate fractions: the mean over the runs (NaN for the controllers without them).
+  for (double Metrics::*f :
+       {&Metrics::adapt_cap_fraction, &Metrics::adapt_bound_fraction, &Metrics::adapt_deadzone_fraction}) {
+    double sum = 0;
+    for (const auto& r : runs) sum += r.*f;
+    m.*f = sum / static_cast<double>(runs.size());
+  }
   const double n = static_cast<double>(runs.size());
   for (double* v : {&m.rmse_deg, &m.settling_s, &m.peak_theta_deg, &m.final_y_error_m, &m.rms_duty,
                     &m.saturated_s, &m.simulated_s})

@@ -95,6 +95,7 @@ ChainSetup chain_setup(const Scenario& s, ControllerKind k) {
   for (const auto& info : kControllers)
     if (info.kind == k) c.controller = info.id;
   c.amlfc = s.amlfc;
+  c.amlfc.plant.ts_s = s.run.control_period_s; // the plant-gain estimate's step
   if (k == ControllerKind::pid_tuned) {
     static const core::PidParams<double> tuned = tuned_pid_params(); // parsed once
     c.pid = tuned;

@@ -103,6 +103,7 @@ private:
   double ref_prev_ = 0, ref_rate_prev_ = 0, duty_cmd_ = 0;
   double sum_e2_ = 0, sum_d2_ = 0, last_outside_ = 0;
   long control_samples_ = 0, rmse_n_ = 0, saturated_steps_ = 0;
+  long adapt_steps_[4] = {}; // AMLFC's steps by core::RateLimit
   const long rmse_cap_;
 
   /// The one-shot events due by t.
@@ -152,6 +153,7 @@ private:
     pushback_deg_ = c.ref_offset_deg;
     in_.duty = core::duty_from_pwm<double>(c.pwm); // Algorithm 2's register, as the H-bridge applies it
     account(t, r, c);
+    if (row.rate_limit > 0 && row.rate_limit < 4) ++adapt_steps_[row.rate_limit];
     if (record_) {
       const double e = r.ref_deg - reading.theta_deg, de = r.ref_rate_dps - reading.rate_dps;
       row.t_s = t;
@@ -233,6 +235,12 @@ private:
     m_.saturated_s = static_cast<double>(saturated_steps_) * dt_;
     m_.settling_s = m_.fell ? std::numeric_limits<double>::quiet_NaN() : last_outside_;
     m_.final_y_error_m = s_.outer.y_m - x_.y_m;
+    const long adapting = adapt_steps_[1] + adapt_steps_[2] + adapt_steps_[3];
+    if (adapting > 0) {
+      m_.adapt_deadzone_fraction = static_cast<double>(adapt_steps_[1]) / static_cast<double>(adapting);
+      m_.adapt_cap_fraction = static_cast<double>(adapt_steps_[2]) / static_cast<double>(adapting);
+      m_.adapt_bound_fraction = static_cast<double>(adapt_steps_[3]) / static_cast<double>(adapting);
+    }
   }
 };
 
@@ -259,6 +267,12 @@ ControlReply LocalChain::step(const ControlInput& in, Sample& row) {
   row.beta_m = r.beta_m;
   row.beta_v = r.beta_v;
   row.p_e = r.p_e;
+  row.beta_m_applied = r.beta_m_applied;
+  row.beta_v_applied = r.beta_v_applied;
+  row.bound_m = r.bound_m;
+  row.bound_v = r.bound_v;
+  row.plant_accel_dps2 = r.plant_accel_dps2;
+  row.rate_limit = static_cast<int>(r.rate_limit);
   if (const auto* sys = chain_.sets()) {
     for (std::size_t k = 0; k < Sample::n_e; ++k) {
       row.e_mean[k] = sys->e.mean[k];
@@ -289,7 +303,8 @@ std::string to_csv(const RunResult& r) {
   for (const char* g : {"e_mean", "e_width", "de_mean", "de_width"})
     for (std::size_t k = 0; k < (g[0] == 'e' ? Sample::n_e : Sample::n_de); ++k)
       out += "," + std::string(g) + "_" + std::to_string(k) + (g[0] == 'e' ? "_deg" : "_dps");
-  out += ",beta_m,beta_v,p_e_deg,sup_state,sup_fault,ref_offset_deg\n";
+  out += ",beta_m,beta_v,p_e_deg,sup_state,sup_fault,ref_offset_deg";
+  out += ",beta_m_applied,beta_v_applied,bound_m,bound_v,rate_limit,plant_accel_dps2\n";
   char buf[64];
   auto num = [&](double v) {
     std::snprintf(buf, sizeof buf, "%.10g,", v);
@@ -312,6 +327,9 @@ std::string to_csv(const RunResult& r) {
     num(s.p_e);
     out += std::to_string(s.sup_state) + "," + std::to_string(s.sup_fault) + ",";
     num(s.ref_offset_deg);
+    for (double v : {s.beta_m_applied, s.beta_v_applied, s.bound_m, s.bound_v}) num(v);
+    out += std::to_string(s.rate_limit) + ",";
+    num(s.plant_accel_dps2);
     out.back() = '\n';
   }
   return out;
@@ -336,7 +354,10 @@ std::string to_json(const RunResult& r) {
                       {"fault_t_s", finite_or_null(m.fault_t_s)},
                       {"motor_off_t_s", finite_or_null(m.motor_off_t_s)},
                       {"final_state", core::to_string(m.final_state)},
-                      {"simulated_s", m.simulated_s}};
+                      {"simulated_s", m.simulated_s},
+                      {"adapt_cap_fraction", finite_or_null(m.adapt_cap_fraction)},
+                      {"adapt_bound_fraction", finite_or_null(m.adapt_bound_fraction)},
+                      {"adapt_deadzone_fraction", finite_or_null(m.adapt_deadzone_fraction)}};
   return j.dump();
 }
 

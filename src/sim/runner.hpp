@@ -28,6 +28,10 @@ struct Sample {
   // their integer codes, and the pushback offset in theta_ref.
   int sup_state, sup_fault;
   double ref_offset_deg;
+  // AMLFC's rates as applied this step (beta_m, beta_v above are as stored), their bounds, what
+  // limited beta_m (core::RateLimit's code) and the plant-gain estimate [deg/s^2 per U].
+  double beta_m_applied, beta_v_applied, bound_m, bound_v, plant_accel_dps2;
+  int rate_limit;
 };
 
 struct Metrics {
@@ -45,6 +49,11 @@ struct Metrics {
   double fault_t_s = std::numeric_limits<double>::quiet_NaN();     // when; NaN if never
   double motor_off_t_s = std::numeric_limits<double>::quiet_NaN(); // RUNNING ended (0: never ran)
   core::SafetyState final_state = core::SafetyState::running;
+  // AMLFC: the fractions of adapting steps whose beta_m the cap, the bound or the dead zone set
+  // (docs/CONTROLLER.md); NaN for the other controllers.
+  double adapt_cap_fraction = std::numeric_limits<double>::quiet_NaN();
+  double adapt_bound_fraction = std::numeric_limits<double>::quiet_NaN();
+  double adapt_deadzone_fraction = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RunResult {

@@ -57,6 +57,14 @@ constexpr Field<Amlfc> kControllerFields[] = {
     {"beta_max", &Amlfc::beta_max, 1e-9, 1e6, "-", "cap on the learning rates"},
     {"adj_deg", &Amlfc::adj_deg, 0, 10, "deg", "dead zone of the rate update (Algorithm 5)"},
 };
+using PlantGain = core::PlantGainParams<double>;
+constexpr Field<PlantGain> kPlantGainFields[] = {
+    // [controller] plant_*: the rate = "plant" estimate
+    {"plant_accel_init_dps2", &PlantGain::accel_init_dps2, 1e-3, 1e5, "deg/s^2 per U", "initial plant gain"},
+    {"plant_accel_min_dps2", &PlantGain::accel_min_dps2, 1e-3, 1e5, "deg/s^2 per U", "floor of the estimate"},
+    {"plant_forgetting", &PlantGain::forgetting, 0.9, 1, "-", "forgetting factor of the least squares"},
+    {"plant_horizon_s", &PlantGain::horizon_s, 0, 60, "s", "how long a change of U acts; 0: tau_p"},
+};
 
 using Pid = core::PidParams<double>;
 constexpr Field<Pid> kPidFields[] = {
@@ -340,6 +348,14 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
           "a path");
     } else if (key == "paper_literal") {
       s.amlfc.paper_literal = r.boolean(n, "controller.paper_literal");
+    } else if (key == "rate") {
+      s.amlfc.rate = r.choice<core::RateRule>(n, "controller.rate",
+                                              {{"capped", core::RateRule::capped},
+                                               {"plant", core::RateRule::plant},
+                                               {"paper", core::RateRule::paper}},
+                                              "a rate rule");
+    } else if (key.starts_with("plant_") &&
+               r.field<PlantGain>(kPlantGainFields, s.amlfc.plant, section, key, n)) {
     } else if (read_bounds(r, s.amlfc, key, n)) {
     } else if (!r.field<Amlfc>(kControllerFields, s.amlfc, section, key, n)) {
       r.unknown(n, section, key);
@@ -529,6 +545,13 @@ void check_amlfc(const Scenario& s) {
   };
   if (p.beta_max < p.beta_init)
     fail("beta_max", number(p.beta_max) + " is below controller.beta_init " + number(p.beta_init));
+  if (!(p.eta_m + p.eta_v < 2))
+    fail("eta_v", "eta_m + eta_v = " + number(p.eta_m + p.eta_v) +
+                      ": means and widths move in one step, so the sum must stay below 2 (joint bound)");
+  if (p.plant.accel_min_dps2 > p.plant.accel_init_dps2)
+    fail("plant_accel_min_dps2", number(p.plant.accel_min_dps2) +
+                                     " is above controller.plant_accel_init_dps2 " +
+                                     number(p.plant.accel_init_dps2));
   auto bank = [&](const auto& g, const core::SetBounds<double>& b, const std::string& prefix,
                   const std::string& unit, const char* input) {
     const std::size_t n = std::size(g.mean);

@@ -1,12 +1,31 @@
 #pragma once
 /// The adaptive Mamdani-like fuzzy controller (AMLFC, paper section III.B-C, eq. 7-22,
 /// Algorithms 4-5): the fuzzy system of fuzzy_system.hpp whose means and widths follow the
-/// gradient of 1/2 e^2 online, with Theorem 1's learning rates.
+/// gradient of 1/2 e^2 online, with learning rates under Theorem 1's bound: the paper's bound with a
+/// cap (the default), the plant-normalised bound of plant_gain.hpp, or the paper's rate uncapped.
+
+#include <cstdint>
 
 #include "amlfc/core/control.hpp"
+#include "amlfc/core/plant_gain.hpp"
 #include "amlfc/core/projection.hpp"
 
 namespace amlfc::core {
+
+/// Which bound sets the learning rates (docs/CONTROLLER.md#learning-rates-three-rules).
+enum class RateRule : std::uint8_t {
+  capped = 0, // min(eta/2 x eq. 14's bound, beta_max): in most steps the cap, a fixed rate
+  plant = 1,  // min(eta/2 x the plant-normalised bound, beta_max), with the plant gain estimated online
+  paper = 2,  // eta/2 x eq. 14's bound, no cap: the paper's adopted rate as printed
+};
+
+/// What limited the means' rate in one step (the widths' follow the same rule).
+enum class RateLimit : std::uint8_t {
+  none = 0,      // no adaptation this step (invalid input)
+  dead_zone = 1, // |p_e| < adj: the kept rate, at most eta/2 x this step's bound
+  cap = 2,       // beta_max was below eta/2 x the bound
+  bound = 3,     // eta/2 x the bound
+};
 
 template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct AmlfcParams {
   FuzzySystem<T, NE, NDE> initial{}; // starting sets and rule table; also the repair values
@@ -14,7 +33,8 @@ template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct AmlfcParam
   T tau_p_s = T(0.1);                // [s] p_e = e + tau_p * de (eq. 9); the paper's literal form is 1 s.
                                      // Longer over-weights the filtered gyro (docs/CONTROLLER.md)
   T eta_m = T(1);                    // [-] Theorem 1 numerator for the means, (0, 2); paper 1
-  T eta_v = T(1);                    // [-] the same for the widths, (0, 2)
+  T eta_v = T(0.5);                  // [-] the same for the widths, (0, 2), eta_m + eta_v < 2 (joint
+                                     // bound): the two ratios then sum to at most 0.75 (docs/CONTROLLER.md)
   T beta_init = T(0.02);             // [-] initial beta_m and beta_v (paper section IV)
   T beta_max = T(0.2);               // [-] cap on a rate, > 0: fast adaptation that stays quiet and
                                      // keeps float with double (docs/CONTROLLER.md)
@@ -22,6 +42,8 @@ template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct AmlfcParam
   SetBounds<T> e_bounds{};           // [deg] invariants of the E sets
   SetBounds<T> de_bounds{};          // [deg/s] invariants of the DE sets
   bool paper_literal = false;        // Algorithms 4-5 as printed (see step_literal)
+  RateRule rate = RateRule::capped;  // which bound sets the rates
+  PlantGainParams<T> plant{};        // the plant-gain estimate of RateRule::plant
   friend constexpr bool operator==(const AmlfcParams&, const AmlfcParams&) = default;
 };
 
@@ -42,25 +64,28 @@ template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct AmlfcState
   FuzzySystem<T, NE, NDE> sys{}; // current means and widths (rule table fixed)
   T beta_m = T(0);               // learning rate of the means, as last recomputed
   T beta_v = T(0);               // learning rate of the widths
+  PlantGainState<T> plant{};     // RateRule::plant's estimate of the plant gain
 };
 
 template <typename T, std::size_t NE, std::size_t NDE>
 constexpr AmlfcState<T, NE, NDE> initial_state(const AmlfcParams<T, NE, NDE>& p) {
-  return {p.initial, p.beta_init, p.beta_init};
+  return {p.initial, p.beta_init, p.beta_init, initial_state(p.plant)};
 }
 
 /// What one step did, for logs and reports.
 template <typename T, std::size_t NE, std::size_t NDE> struct AmlfcTelemetry {
-  Inference<T, NE, NDE> inf{};   // U, clamped inputs, active cell, firing strengths
-  T p_e = T(0);                  // [deg] propagation error (eq. 9)
-  T beta_m = T(0);               // rate applied to the means this step
-  T beta_v = T(0);               // rate applied to the widths this step
-  T bound_m = T(0);              // eq. 14's upper bound on beta_m this step (+inf: unbounded)
-  T bound_v = T(0);              // eq. 14's upper bound on beta_v
-  bool rates_recomputed = false; // outside the adj dead zone
-  bool applied = false;          // parameters changed by eq. 12-13
-  bool projected = false;        // the invariants had to move a parameter after the update
-  bool repaired = false;         // the parameters were invalid on entry (injected fault)
+  Inference<T, NE, NDE> inf{};       // U, clamped inputs, active cell, firing strengths
+  T p_e = T(0);                      // [deg] propagation error (eq. 9)
+  T beta_m = T(0);                   // rate applied to the means this step
+  T beta_v = T(0);                   // rate applied to the widths this step
+  T bound_m = T(0);                  // the rule's upper bound on beta_m this step (+inf: unbounded)
+  T bound_v = T(0);                  // the rule's upper bound on beta_v
+  T plant_accel_dps2 = T(0);         // [deg/s^2 per U] the plant-gain estimate (RateRule::plant)
+  RateLimit limit = RateLimit::none; // what limited beta_m
+  bool rates_recomputed = false;     // outside the adj dead zone
+  bool applied = false;              // parameters changed by eq. 12-13
+  bool projected = false;            // the invariants had to move a parameter after the update
+  bool repaired = false;             // the parameters were invalid on entry (injected fault)
 };
 
 /// A build may leave Algorithms 4-5 as printed out (paper_literal, a reproduction of the paper's
@@ -71,14 +96,26 @@ inline constexpr bool kHasPaperLiteral = false;
 #else
 inline constexpr bool kHasPaperLiteral = true;
 #endif
+/// Likewise the rules other than capped (the estimator's least squares do not fit the budget):
+/// the firmware defines AMLFC_CAPPED_RATE_ONLY.
+#if defined(AMLFC_CAPPED_RATE_ONLY)
+inline constexpr bool kHasRateRules = false;
+#else
+inline constexpr bool kHasRateRules = true;
+#endif
 
 /// Checks the parameters once (host: at load; target: at init). Returns false if unusable.
 template <typename T, std::size_t NE, std::size_t NDE>
 inline bool valid_params(const AmlfcParams<T, NE, NDE>& p) {
   if (p.paper_literal && !kHasPaperLiteral) return false;
+  if (p.rate != RateRule::capped && (!kHasRateRules || p.rate > RateRule::paper || !valid_params(p.plant)))
+    return false;
   auto in_open = [](T x, T lo, T hi) { return std::isfinite(x) && x > lo && x < hi; };
   // eta / 2 multiplies eq. 14's bound, +inf at p_e = 0: a half that underflows to 0 would give NaN.
   if (!(p.eta_m * T(0.5) > T(0)) || !(p.eta_v * T(0.5) > T(0))) return false;
+  // Means and widths move in the same step: eq. 21 with both gives beta_m/bound_m + beta_v/bound_v < 1,
+  // and each ratio can reach eta/2, so the etas must share the 2 (docs/CONTROLLER.md).
+  if (!(p.eta_m + p.eta_v < T(2))) return false;
   return validate(p.initial) == Status::ok && std::isfinite(p.tau_p_s) && p.tau_p_s >= T(0) &&
          in_open(p.eta_m, T(0), T(2)) && in_open(p.eta_v, T(0), T(2)) && std::isfinite(p.beta_init) &&
          p.beta_init > T(0) && std::isfinite(p.beta_max) && p.beta_max >= p.beta_init &&
@@ -105,14 +142,29 @@ inline bool add_step(GaussianBank<T, N>& next, const GaussianBank<T, N>& g, T km
   return probe == T(0);
 }
 
+/// Returns a set to its initial mean and width when its width is not a width of these bounds (0,
+/// negative or non-finite) or its mean is not finite: such a set says nothing about where it
+/// belongs, and projecting it instead would pool it with its healthy neighbours. The
+/// parameter-uncertainty fault puts NB at mean 0, width 0: projected, NB and NS of E were pooled
+/// at -1.45 and -0.95, next to ZO, and U became a steep switch near e = 0 (docs/CONTROLLER.md).
+template <typename T, std::size_t N>
+inline void restore_broken_sets(GaussianBank<T, N>& g, const GaussianBank<T, N>& nominal,
+                                const SetBounds<T>& b) {
+  for (std::size_t k = 0; k < N; ++k)
+    if (!(g.width[k] >= b.width_min) || !std::isfinite(g.width[k]) || !std::isfinite(g.mean[k])) {
+      g.mean[k] = nominal.mean[k];
+      g.width[k] = nominal.width[k];
+    }
+}
+
 /// Repairs parameters that were broken from outside (the parameter-uncertainty scenario sets a
-/// mean and a width to 0): non-finite values go back to their initial value, then the
-/// invariants are restored by projection.
+/// mean and a width to 0): broken sets go back to their initial values, then the invariants are
+/// restored by projection.
 template <typename T, std::size_t NE, std::size_t NDE>
 inline bool repair(const AmlfcParams<T, NE, NDE>& p, FuzzySystem<T, NE, NDE>& s) {
   if (satisfies(s.e, p.e_bounds) && satisfies(s.de, p.de_bounds)) return false;
-  restore_non_finite(s.e, p.initial.e);
-  restore_non_finite(s.de, p.initial.de);
+  restore_broken_sets(s.e, p.initial.e, p.e_bounds);
+  restore_broken_sets(s.de, p.initial.de, p.de_bounds);
   project(s.e, p.e_bounds);
   project(s.de, p.de_bounds);
   return true;
@@ -187,10 +239,37 @@ inline void step_literal(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE
   commit(p, st, next_e, next_de, finite && pe != T(0), tel);
 }
 
+/// The bound of one kind of parameter this step, +inf where it does not bound (q2 p_e^2 = 0).
+/// capped, paper: Theorem 1 (eq. 14), 2 / (||Q_s||^2 (p_e/e)^2), written 2 e^2 / (||Q_s||^2 p_e^2) so
+/// that e -> 0 gives a bound -> 0, not a NaN. plant: eq. 19-22 with p_e in e_m's place and the
+/// estimated plant in place of eq. 20's unit Jacobian, p_e(N+1) = p_e (1 - g beta ||Q_s||^2), so
+/// 2 / (g ||Q_s||^2); g [deg per U] = plant_gain().
+template <typename T> struct RateBound {
+  T e2, pe2, g;
+  bool plant;
+  T operator()(T q2) const {
+    const T den = plant ? g * q2 : q2 * pe2;
+    const T num = plant ? T(2) : T(2) * e2;
+    return den > T(0) ? num / den : std::numeric_limits<T>::infinity();
+  }
+};
+
+/// g [deg per U]: how much p_e = e + tau_p de moves per unit of U held over the horizon h, with b
+/// the estimated angular acceleration per U: b (h^2 / 2 + tau_p h). The adapted parameters stay
+/// changed, so their change of U acts over a horizon, not one step; h = tau_p (horizon_s = 0, at
+/// least Ts) is the theorem's own look-ahead, a longer one counts the updates that follow.
+template <typename T, std::size_t NE, std::size_t NDE>
+inline T plant_gain(const AmlfcParams<T, NE, NDE>& p, T accel_dps2) {
+  const T h0 = p.plant.horizon_s > T(0) ? p.plant.horizon_s : p.tau_p_s;
+  const T h = h0 > p.plant.ts_s ? h0 : p.plant.ts_s;
+  return accel_dps2 * (T(0.5) * h * h + p.tau_p_s * h);
+}
+
 /// The adaptation of step(), after the inference that `tel` holds; fills the rest of `tel`.
+/// e_raw, de_raw: the unclamped errors, which the plant-gain estimate regresses.
 template <typename T, std::size_t NE, std::size_t NDE>
 inline ControlOutput<T> adapt(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE, NDE>& st,
-                              AmlfcTelemetry<T, NE, NDE>& tel) {
+                              AmlfcTelemetry<T, NE, NDE>& tel, T e_raw, T de_raw) {
   tel.beta_m = st.beta_m;
   tel.beta_v = st.beta_v;
   if (!tel.inf.valid()) return {T(0), tel.inf.status};
@@ -203,34 +282,43 @@ inline ControlOutput<T> adapt(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE
       return out;
     }
   }
-  const auto g = gradient(st.sys, tel.inf);
+  bool plant = false;
+  T g = T(0);
+  if constexpr (kHasRateRules) {
+    if (p.rate == RateRule::plant) { // the estimate costs a 3 x 3 update: only where it is used
+      update(p.plant, st.plant, e_raw, de_raw, tel.inf.u);
+      tel.plant_accel_dps2 = plant_accel(p.plant, st.plant);
+      plant = true;
+      g = plant_gain(p, tel.plant_accel_dps2);
+    }
+  }
+  const auto grad = gradient(st.sys, tel.inf);
   const T pe = e + p.tau_p_s * de; // eq. 9
   tel.p_e = pe;
-  // Theorem 1 (eq. 14): 0 < beta_s < 2 / (||Q_s||^2 (p_e/e)^2) = 2 e^2 / (||Q_s||^2 p_e^2),
-  // written without dividing by e so that e -> 0 gives a bound -> 0, not a NaN.
-  const T e2 = e * e, pe2 = pe * pe;
-  auto bound = [&](T q2) {
-    const T den = q2 * pe2;
-    return den > T(0) ? T(2) * e2 / den : std::numeric_limits<T>::infinity();
-  };
-  tel.bound_m = bound(g.norm2_mean());
-  tel.bound_v = bound(g.norm2_width());
+  const RateBound<T> bound{e * e, pe * pe, g, plant};
+  tel.bound_m = bound(grad.norm2_mean());
+  tel.bound_v = bound(grad.norm2_width());
   // The paper takes beta = 1 / (...), i.e. eta = 1: half the bound.
   const T target_m = p.eta_m * T(0.5) * tel.bound_m, target_v = p.eta_v * T(0.5) * tel.bound_v;
+  bool uncapped = false;
+  if constexpr (kHasRateRules) uncapped = p.rate == RateRule::paper;
+  const T cap = uncapped ? std::numeric_limits<T>::max() : p.beta_max;
+  tel.limit = RateLimit::dead_zone;
   if ((pe < T(0) ? -pe : pe) >= p.adj_deg) { // Algorithm 5's dead zone
-    st.beta_m = detail::min_of(target_m, p.beta_max);
-    st.beta_v = detail::min_of(target_v, p.beta_max);
+    tel.limit = cap < target_m ? RateLimit::cap : RateLimit::bound;
+    st.beta_m = detail::min_of(target_m, cap);
+    st.beta_v = detail::min_of(target_v, cap);
     tel.rates_recomputed = true;
   }
   // Inside the dead zone the kept rate may exceed this step's bound; apply at most eta/2 of it so
-  // that eq. 14 holds at every applied update.
+  // that the bound holds at every applied update, and with eta_m + eta_v < 2 the joint one too.
   tel.beta_m = detail::min_of(st.beta_m, target_m);
   tel.beta_v = detail::min_of(st.beta_v, target_v);
   if (!(tel.beta_m > T(0) || tel.beta_v > T(0)) || pe == T(0)) return out;
   auto next_e = st.sys.e;
   auto next_de = st.sys.de;
-  const bool finite = detail::add_step(next_e, g.e, tel.beta_m * pe, tel.beta_v * pe) &
-                      detail::add_step(next_de, g.de, tel.beta_m * pe, tel.beta_v * pe);
+  const bool finite = detail::add_step(next_e, grad.e, tel.beta_m * pe, tel.beta_v * pe) &
+                      detail::add_step(next_de, grad.de, tel.beta_m * pe, tel.beta_v * pe);
   commit(p, st, next_e, next_de, finite, tel);
   return out;
 }
@@ -250,7 +338,7 @@ inline ControlOutput<T> step(const AmlfcParams<T, NE, NDE>& p, AmlfcState<T, NE,
   AmlfcTelemetry<T, NE, NDE> tel{
       .inf = evaluate(st.sys, e_deg, de_dps, p.paper_literal ? Path::active_cell : p.path)};
   tel.repaired = repaired;
-  const ControlOutput<T> out = detail::adapt(p, st, tel);
+  const ControlOutput<T> out = detail::adapt(p, st, tel, e_deg, de_dps);
   if (out_tel) *out_tel = tel;
   return out;
 }

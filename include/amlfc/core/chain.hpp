@@ -74,6 +74,9 @@ template <typename T> struct ChainOutput {
   PwmCommand pwm{};              // Algorithm 2: what the H-bridge gets
   T p_e = T(0);                  // [deg] AMLFC's propagation error (eq. 9); 0 for the others
   T beta_m = T(0), beta_v = T(0); // AMLFC's rates as stored; 0 for the others
+  // AMLFC's rates as applied this step, their bounds, what limited beta_m, the plant-gain estimate
+  T beta_m_applied = T(0), beta_v_applied = T(0), bound_m = T(0), bound_v = T(0), plant_accel_dps2 = T(0);
+  RateLimit rate_limit = RateLimit::none;
   std::uint32_t controller_cycles = 0; // the controller's own step, in the clock's ticks
 };
 
@@ -119,6 +122,9 @@ template <typename To, typename From> constexpr ChainConfig<To> convert_config(c
   t.amlfc.e_bounds = bounds(a.e_bounds);
   t.amlfc.de_bounds = bounds(a.de_bounds);
   t.amlfc.paper_literal = a.paper_literal;
+  t.amlfc.rate = a.rate;
+  t.amlfc.plant = {To(a.plant.accel_init_dps2), To(a.plant.accel_min_dps2), To(a.plant.forgetting),
+                   To(a.plant.ts_s), To(a.plant.horizon_s)};
   t.pid = {To(c.pid.kp), To(c.pid.ki), To(c.pid.kd), To(c.pid.u_max), To(c.pid.i_limit)};
   const auto& f = c.afsmc;
   t.afsmc.c1_per_s = To(f.c1_per_s);
@@ -293,6 +299,12 @@ private:
       out.p_e = tel.p_e;
       out.beta_m = slot_.amlfc.s.beta_m;
       out.beta_v = slot_.amlfc.s.beta_v;
+      out.beta_m_applied = tel.beta_m;
+      out.beta_v_applied = tel.beta_v;
+      out.bound_m = tel.bound_m;
+      out.bound_v = tel.bound_v;
+      out.plant_accel_dps2 = tel.plant_accel_dps2;
+      out.rate_limit = tel.limit;
       return u;
     }
     case ControllerId::fuzzy: return core::step(slot_.fuzzy.p, slot_.fuzzy.s, e, de);

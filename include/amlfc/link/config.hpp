@@ -95,10 +95,13 @@ inline const char* not_carried(const core::ChainConfig<float>& want) {
   if (id == core::ControllerId::amlfc &&
       !(got.amlfc.e_bounds == want.amlfc.e_bounds && got.amlfc.de_bounds == want.amlfc.de_bounds))
     return "AMLFC's set bounds ([controller] e_*, de_*)";
+  if (id == core::ControllerId::amlfc && want.amlfc.rate != got.amlfc.rate)
+    return "AMLFC's rate rule ([controller] rate; the firmware runs capped only)";
   if (id == core::ControllerId::afsmc && !(got.afsmc == want.afsmc)) return "AFSMC's constants";
   auto used = [&](core::ChainConfig<float> c) { // what the configured controller does not use, cleared
     const core::ChainConfig<float> defaults{};
     if (!fuzzy) c.amlfc = defaults.amlfc;
+    if (c.amlfc.rate == core::RateRule::capped) c.amlfc.plant = defaults.amlfc.plant; // unused
     if (id == core::ControllerId::fuzzy) {
       const auto shape = c.amlfc;
       c.amlfc = defaults.amlfc;

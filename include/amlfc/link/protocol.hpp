@@ -214,7 +214,7 @@ struct ConfigMsg {
   float k_out = 1;     // duty = -k_out U (AMLFC, fuzzy, PID)
   float supply_v = 24; // duty = -u_c / supply_v (AFSMC), and AFSMC's u_max
   // AMLFC (the scenario's [controller] keys)
-  float tau_p_s = 0.1f, eta_m = 1, eta_v = 1, beta_init = 0.02f, beta_max = 0.2f, adj_deg = 0.1f;
+  float tau_p_s = 0.1f, eta_m = 1, eta_v = 0.5f, beta_init = 0.02f, beta_max = 0.2f, adj_deg = 0.1f;
   // PID (the scenario's [pid] keys, or the tuned gains)
   float kp = 0.2f, ki = 0.1f, kd = 0.2f, u_max = 1, i_limit = 10;
   // lqg: the LQG's parameters come before this frame, in lqg_block frames (link/lqg_blocks.hpp)
