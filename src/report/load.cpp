@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -94,13 +95,19 @@ std::vector<sim::Sample> read_run_csv(const std::string& path) {
   want("beta_m", row.beta_m);
   want("beta_v", row.beta_v);
   want("p_e_deg", row.p_e);
+  const std::size_t required = wanted.size();
+  // The learning-rate panel's applied rates and bounds: NaN (not drawn) in a CSV without them.
+  want("beta_m_applied", row.beta_m_applied);
+  want("beta_v_applied", row.beta_v_applied);
+  want("bound_m", row.bound_m);
+  want("bound_v", row.bound_v);
   std::vector<std::size_t> index;
   for (const auto& [name, field] : wanted) {
     const auto it = column.find(name);
-    if (it == column.end())
+    if (it == column.end() && index.size() < required)
       throw io::InputError(path, 1,
                            "no column '" + name + "': not a run's CSV from amlfc run or compare --out");
-    index.push_back(it->second);
+    index.push_back(it == column.end() ? std::string::npos : it->second);
   }
   std::vector<sim::Sample> samples;
   int line_no = 1;
@@ -115,7 +122,9 @@ std::vector<sim::Sample> read_run_csv(const std::string& path) {
                                std::to_string(header.size()));
     row = sim::Sample{};
     for (std::size_t k = 0; k < wanted.size(); ++k)
-      if (!parse_number(fields[index[k]], *wanted[k].second))
+      if (index[k] == std::string::npos)
+        *wanted[k].second = std::numeric_limits<double>::quiet_NaN();
+      else if (!parse_number(fields[index[k]], *wanted[k].second))
         throw io::InputError(path, line_no,
                              "'" + fields[index[k]] + "' in column " + wanted[k].first + " is not a number");
     samples.push_back(row);

@@ -269,7 +269,8 @@ void adaptation(Page& page, const ReportInput& in) {
       "their parameters over time</h2>\n<p class=\"note\">Gaussian sets A(x) = exp(&minus;(x &minus; "
       "m)&sup2; / v&sup2;) (eq. 2) of the angle error E and its rate DE: dashed at the first "
       "sample (t = 0, the initial sets), solid at the last. Below: the means m and widths v over "
-      "time, and the learning rates &beta;<sub>m</sub>, &beta;<sub>v</sub> (Theorem 1).</p>\n";
+      "time, and the learning rates &beta;<sub>m</sub>, &beta;<sub>v</sub> as applied, beside half the "
+      "bound of the rate rule in use (Theorem 1's eq. 14, or the plant-normalised bound), log scale.</p>\n";
   for (std::size_t i = 0; i < in.scenarios.size() && i < in.samples.size(); ++i) {
     if (j >= in.samples[i].size() || in.samples[i][j].empty()) continue;
     const auto& samples = in.samples[i][j];
@@ -321,21 +322,31 @@ void adaptation(Page& page, const ReportInput& in) {
     over_time("e-width", "widths of E", "v [deg]", [](const sim::Sample& r) { return r.e_width; });
     over_time("de-mean", "means of DE", "m [deg/s]", [](const sim::Sample& r) { return r.de_mean; });
     over_time("de-width", "widths of DE", "v [deg/s]", [](const sim::Sample& r) { return r.de_width; });
+    // The rates as applied beside half the bound (what eta = 1 would allow): on a log scale, since
+    // eq. 14's bound is often a hundred times the cap (docs/CONTROLLER.md).
     Plot rates;
     rates.max_points = kAdaptationPoints;
     rates.id = "adapt-" + s + "-rates";
-    rates.title = s + ": learning rates";
+    rates.title = s + ": learning rates, applied and bound";
     rates.x_label = "time [s]";
-    rates.y_label = "β [-]";
-    Series bm{"β_m (means)", "#1f77b4", "", 1.5, {}, {}, false, true};
-    Series bv{"β_v (widths)", "#ff7f0e", "5 3", 1.5, {}, {}, false, true};
+    rates.y_label = "log10 β [-]";
+    auto log_or_gap = [](double v) {
+      return v > 0 && std::isfinite(v) ? std::log10(v) : std::numeric_limits<double>::quiet_NaN();
+    };
+    Series bm{"β_m applied (means)", "#1f77b4", "", 1.5, {}, {}, false, true};
+    Series bv{"β_v applied (widths)", "#ff7f0e", "", 1.5, {}, {}, false, true};
+    Series km{"β_m bound / 2", "#1f77b4", "2 3", 1.0, {}, {}, false, true};
+    Series kv{"β_v bound / 2", "#ff7f0e", "2 3", 1.0, {}, {}, false, true};
     for (const auto& row : samples) {
-      bm.x.push_back(row.t_s);
-      bm.y.push_back(row.beta_m);
-      bv.x.push_back(row.t_s);
-      bv.y.push_back(row.beta_v);
+      // A CSV without the applied columns: the stored rates, as such files recorded.
+      const bool applied = std::isfinite(row.beta_m_applied);
+      for (Series* ser : {&bm, &bv, &km, &kv}) ser->x.push_back(row.t_s);
+      bm.y.push_back(log_or_gap(applied ? row.beta_m_applied : row.beta_m));
+      bv.y.push_back(log_or_gap(applied ? row.beta_v_applied : row.beta_v));
+      km.y.push_back(log_or_gap(row.bound_m / 2));
+      kv.y.push_back(log_or_gap(row.bound_v / 2));
     }
-    rates.series = {bm, bv};
+    rates.series = {bm, bv, km, kv};
     page.add(rates);
     page.html += "</div></figure>\n";
   }
