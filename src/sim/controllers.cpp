@@ -132,6 +132,7 @@ ChainSetup chain_setup(const Scenario& s, ControllerKind k) {
     if (info.kind == k) c.controller = info.id;
   if (k == ControllerKind::fis) c.controller = ControllerId::external; // its U comes from the file
   c.amlfc = s.amlfc;
+  c.amlfc.plant.ts_s = s.run.control_period_s; // the plant-gain estimate's step
   if (k == ControllerKind::pid_tuned) {
     // Tuned per vehicle: the paper's, or the euc preset's on the ride scenarios. Parsed once.
     static const core::PidParams<double> tuned = tuned_pid_params("pid_tuned");

@@ -110,6 +110,7 @@ private:
   double ref_prev_ = 0, ref_rate_prev_ = 0, duty_cmd_ = 0;
   double sum_e2_ = 0, sum_d2_ = 0, last_outside_ = 0;
   long control_samples_ = 0, rmse_n_ = 0, saturated_steps_ = 0;
+  long adapt_steps_[4] = {}; // AMLFC's steps by core::RateLimit
   const long rmse_cap_;
   // Riding (docs/RIDING.md); all idle for the paper's scenarios.
   const bool riding_, current_mode_;
@@ -177,6 +178,7 @@ private:
     }
     const PlatformPitch pitch = platform_pitch(x_, lean_rad_, lean_rate_rps_);
     account(t, r, c, pitch.theta_rad * kDegPerRad);
+    if (row.rate_limit > 0 && row.rate_limit < 4) ++adapt_steps_[row.rate_limit];
     if (record_) {
       const double e = r.ref_deg - reading.theta_deg, de = r.ref_rate_dps - reading.rate_dps;
       row.t_s = t;
@@ -337,6 +339,12 @@ private:
       if (r.distance_m >= 10) r.wh_per_km = r.energy_wh / (r.distance_m / 1000);
       r.pitch_rmse_deg = std::sqrt(sum_pitch2_ / static_cast<double>(std::max(1L, control_samples_)));
     }
+    const long adapting = adapt_steps_[1] + adapt_steps_[2] + adapt_steps_[3];
+    if (adapting > 0) {
+      m_.adapt_deadzone_fraction = static_cast<double>(adapt_steps_[1]) / static_cast<double>(adapting);
+      m_.adapt_cap_fraction = static_cast<double>(adapt_steps_[2]) / static_cast<double>(adapting);
+      m_.adapt_bound_fraction = static_cast<double>(adapt_steps_[3]) / static_cast<double>(adapting);
+    }
   }
 };
 
@@ -397,6 +405,12 @@ ControlReply chain_step(core::ControlChain<double>& chain, const core::ChainInpu
   row.beta_m = r.beta_m;
   row.beta_v = r.beta_v;
   row.p_e = r.p_e;
+  row.beta_m_applied = r.beta_m_applied;
+  row.beta_v_applied = r.beta_v_applied;
+  row.bound_m = r.bound_m;
+  row.bound_v = r.bound_v;
+  row.plant_accel_dps2 = r.plant_accel_dps2;
+  row.rate_limit = static_cast<int>(r.rate_limit);
   if (const auto* sys = chain.sets()) {
     for (std::size_t k = 0; k < Sample::n_e; ++k) {
       row.e_mean[k] = sys->e.mean[k];
@@ -440,7 +454,8 @@ std::string to_csv(const RunResult& r) {
     for (std::size_t k = 0; k < (g[0] == 'e' ? Sample::n_e : Sample::n_de); ++k)
       out += "," + std::string(g) + "_" + std::to_string(k) + (g[0] == 'e' ? "_deg" : "_dps");
   out += ",beta_m,beta_v,p_e_deg,sup_state,sup_fault,ref_offset_deg,speed_kmh,lean_deg,com_deg,duty_needed,"
-         "battery_v,soc,grade_pct,headwind_mps\n";
+         "battery_v,soc,grade_pct,headwind_mps";
+  out += ",beta_m_applied,beta_v_applied,bound_m,bound_v,rate_limit,plant_accel_dps2\n";
   char buf[64];
   auto num = [&](double v) {
     std::snprintf(buf, sizeof buf, "%.10g,", v);
@@ -465,6 +480,9 @@ std::string to_csv(const RunResult& r) {
     for (double v : {s.ref_offset_deg, s.speed_kmh, s.lean_deg, s.com_deg, s.duty_needed, s.battery_v, s.soc,
                      s.grade_pct, s.headwind_mps})
       num(v);
+    for (double v : {s.beta_m_applied, s.beta_v_applied, s.bound_m, s.bound_v}) num(v);
+    out += std::to_string(s.rate_limit) + ",";
+    num(s.plant_accel_dps2);
     out.back() = '\n';
   }
   return out;
@@ -489,7 +507,10 @@ std::string to_json(const RunResult& r) {
                       {"fault_t_s", finite_or_null(m.fault_t_s)},
                       {"motor_off_t_s", finite_or_null(m.motor_off_t_s)},
                       {"final_state", core::to_string(m.final_state)},
-                      {"simulated_s", m.simulated_s}};
+                      {"simulated_s", m.simulated_s},
+                      {"adapt_cap_fraction", finite_or_null(m.adapt_cap_fraction)},
+                      {"adapt_bound_fraction", finite_or_null(m.adapt_bound_fraction)},
+                      {"adapt_deadzone_fraction", finite_or_null(m.adapt_deadzone_fraction)}};
   if (m.riding) { // docs/RIDING.md, "Ride metrics"
     for (const auto& v : ride_values(m.ride)) j[v.name] = finite_or_null(v.value);
     j["fall_cause"] = to_string(m.ride.fall_cause);

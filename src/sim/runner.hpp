@@ -32,6 +32,10 @@ struct Sample {
   // pendulum's COM angle psi = theta + lean. The drive's needed duty, the battery's terminal
   // voltage and state of charge (the supply and NaN without a battery), the road and the wind.
   double speed_kmh, lean_deg, com_deg, duty_needed, battery_v, soc, grade_pct, headwind_mps;
+  // AMLFC's rates as applied this step (beta_m, beta_v above are as stored), their bounds, what
+  // limited beta_m (core::RateLimit's code) and the plant-gain estimate [deg/s^2 per U].
+  double beta_m_applied, beta_v_applied, bound_m, bound_v, plant_accel_dps2;
+  int rate_limit;
 };
 
 /// Why a run fell (Metrics::fall_cause).
@@ -85,6 +89,11 @@ struct Metrics {
   core::SafetyState final_state = core::SafetyState::running;
   bool riding = false; // the scenario rides: `ride` holds its figures
   RideMetrics ride;
+  // AMLFC: the fractions of adapting steps whose beta_m the cap, the bound or the dead zone set
+  // (docs/CONTROLLER.md); NaN for the other controllers.
+  double adapt_cap_fraction = std::numeric_limits<double>::quiet_NaN();
+  double adapt_bound_fraction = std::numeric_limits<double>::quiet_NaN();
+  double adapt_deadzone_fraction = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RunResult {
