@@ -64,17 +64,23 @@ bench: deps
 	cmake --build $(BENCH_BUILD) -j $(JOBS)
 	$(BENCH_BUILD)/bench/amlfc_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
-# The whole test suite built with GCC's AddressSanitizer and UndefinedBehaviorSanitizer: the first
+# The test suite built with GCC's AddressSanitizer and UndefinedBehaviorSanitizer: the first
 # report fails its test. fuzzylite (the oracle) is Debian's uninstrumented library, which ASan
-# tolerates; the Cortex-M4F check is a cross-compile and runs no sanitizer. The Python module and its
-# tests are left out: Debian's interpreter, not instrumented, does not load an ASan-built extension.
+# tolerates. Left out, because they run no instrumented code that the other tests do not run, and
+# they are the slowest: the firmware and its QEMU runs (a cross-compile, no sanitizer; the link's
+# host side is covered by tests/link/ and the fuzzers), the report in Chromium (the page is still
+# made, under the sanitizers, by report_page_written), the cluster recipes (the sweep they run is
+# covered by the sweep tests) and the package consumers (CMake packaging). The Python module and its
+# tests are left out too: Debian's interpreter, not instrumented, does not load an ASan-built extension.
 SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+SANITIZE_SKIP  := report_page_in_chromium|cluster_|package_consumer
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-	      -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" -DAMLFC_BUILD_PYTHON=OFF
+	      -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" -DAMLFC_BUILD_PYTHON=OFF \
+	      -DAMLFC_BUILD_FIRMWARE=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:strict_init_order=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --output-on-failure -j $(JOBS)
+	  ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
 
 # libFuzzer harnesses of fuzz/ (clang): each runs FUZZ_SECONDS on fuzz/corpus/<harness>/, writes
 # the new inputs it finds to $(FUZZ_BUILD)/corpus/<harness>/ (not the repo: `make fuzz-merge`

@@ -9,8 +9,8 @@
 namespace amlfc::bench {
 namespace {
 
-void BM_closed_loop_20s(benchmark::State& state, const char* scenario, sim::ControllerKind kind) {
-  const auto s = sim::load_scenario(scenario);
+/// Runs the scenario once per iteration and counts its plant steps per second.
+void run_scenario(benchmark::State& state, const sim::Scenario& s, sim::ControllerKind kind) {
   for (auto _ : state) {
     auto r = sim::run(s, kind, false);
     benchmark::DoNotOptimize(r);
@@ -18,6 +18,10 @@ void BM_closed_loop_20s(benchmark::State& state, const char* scenario, sim::Cont
   const double plant_steps = s.run.duration_s / s.run.plant_dt_s;
   state.counters["plant_steps_per_s"] =
       benchmark::Counter(plant_steps * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_closed_loop_20s(benchmark::State& state, const char* scenario, sim::ControllerKind kind) {
+  run_scenario(state, sim::load_scenario(scenario), kind);
 }
 
 BENCHMARK_CAPTURE(BM_closed_loop_20s, balance_amlfc, "balance", sim::ControllerKind::amlfc)
@@ -34,13 +38,7 @@ void BM_ride_60s(benchmark::State& state, sim::ControllerKind kind) {
   auto s = sim::load_scenario("ride/cruise_25kmh");
   s.run.duration_s = 60;
   s.lean.speed_profile = {{0, 0}, {1, 0}, {7, 25}, {60, 25}};
-  for (auto _ : state) {
-    auto r = sim::run(s, kind, false);
-    benchmark::DoNotOptimize(r);
-  }
-  const double plant_steps = s.run.duration_s / s.run.plant_dt_s;
-  state.counters["plant_steps_per_s"] =
-      benchmark::Counter(plant_steps * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  run_scenario(state, s, kind);
 }
 BENCHMARK_CAPTURE(BM_ride_60s, amlfc, sim::ControllerKind::amlfc)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ride_60s, lqg, sim::ControllerKind::lqg)->Unit(benchmark::kMillisecond);

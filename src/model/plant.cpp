@@ -323,10 +323,12 @@ Linear linearise_wip(const WipParams& p) {
   return lin;
 }
 
-Linear linearise_wip_analytic(const WipParams& p) {
+namespace {
+
+/// The linearisation at upright rest for a drive whose wheel torque is k_d u - k_w omega_rel.
+Linear linear_wip(const WipParams& p, double k_d, double k_w) {
   // At theta = 0, theta' = 0: cos = 1, sin = theta, theta'^2 = 0, and below the current limit
-  //   tau = k_d d - k_w omega_rel,  k_d = eta n K_t V / R,  k_w = eta n^2 K_t K_e / R + b_g,
-  //   omega_rel = v/r - omega.
+  //   tau = k_d u - k_w omega_rel,  omega_rel = v/r - omega.
   // R1 = tau/r - b_y v, R2 = m g l theta - tau, so with P = (a + b/r)/Delta, Q = (c/r + b)/Delta:
   //   theta'' = (a m g l theta - (a + b/r) tau + b b_y v) / Delta
   //   y''     = (-b m g l theta + (c/r + b) tau - c b_y v) / Delta
@@ -334,11 +336,6 @@ Linear linearise_wip_analytic(const WipParams& p) {
   const MassMatrix mm = wip_mass_matrix(1, pen, p); // upright: cos 0 = 1
   const double r = p.wheel_radius_m;
   const double mgl = pen.mass_kg * p.gravity_mps2 * pen.com_m;
-  const double k_d =
-      p.gear_efficiency * p.gear_ratio * p.motor_kt_nm_per_a * p.supply_v / p.motor_resistance_ohm;
-  const double k_w = p.gear_efficiency * p.gear_ratio * p.gear_ratio * p.motor_kt_nm_per_a *
-                         p.motor_ke_v_s_per_rad / p.motor_resistance_ohm +
-                     p.gear_friction_nm_s_per_rad;
   const double by = p.rolling_friction_n_s_per_m;
   const double pp = (mm.a + mm.b / r) / mm.det;
   const double qq = (mm.c / r + mm.b) / mm.det;
@@ -352,25 +349,22 @@ Linear linearise_wip_analytic(const WipParams& p) {
   return lin;
 }
 
+} // namespace
+
+Linear linearise_wip_analytic(const WipParams& p) {
+  // Duty drive: k_d = eta n K_t V / R, k_w = eta n^2 K_t K_e / R + b_g.
+  const double k_d =
+      p.gear_efficiency * p.gear_ratio * p.motor_kt_nm_per_a * p.supply_v / p.motor_resistance_ohm;
+  const double k_w = p.gear_efficiency * p.gear_ratio * p.gear_ratio * p.motor_kt_nm_per_a *
+                         p.motor_ke_v_s_per_rad / p.motor_resistance_ohm +
+                     p.gear_friction_nm_s_per_rad;
+  return linear_wip(p, k_d, k_w);
+}
+
 Linear linearise_wip_current(const WipParams& p, double i_full_a) {
-  // As linearise_wip_analytic with k_d = eta n K_t i_full (torque per unit of command) and
-  // k_w = b_g (no back-EMF term).
-  const Pendulum pen = combined_pendulum(p);
-  const MassMatrix mm = wip_mass_matrix(1, pen, p);
-  const double r = p.wheel_radius_m;
-  const double mgl = pen.mass_kg * p.gravity_mps2 * pen.com_m;
-  const double k_d = p.gear_efficiency * p.gear_ratio * p.motor_kt_nm_per_a * i_full_a;
-  const double k_w = p.gear_friction_nm_s_per_rad;
-  const double by = p.rolling_friction_n_s_per_m;
-  const double pp = (mm.a + mm.b / r) / mm.det;
-  const double qq = (mm.c / r + mm.b) / mm.det;
-  Linear lin;
-  lin.a[0] = {0, 1, 0, 0};
-  lin.a[1] = {mm.a * mgl / mm.det, -pp * k_w, 0, pp * k_w / r + mm.b * by / mm.det};
-  lin.a[2] = {0, 0, 0, 1};
-  lin.a[3] = {-mm.b * mgl / mm.det, qq * k_w, 0, -qq * k_w / r - mm.c * by / mm.det};
-  lin.b = {0, -pp * k_d, 0, qq * k_d};
-  return lin;
+  // Current drive: k_d = eta n K_t i_full (torque per unit of command), k_w = b_g (no back-EMF term).
+  return linear_wip(p, p.gear_efficiency * p.gear_ratio * p.motor_kt_nm_per_a * i_full_a,
+                    p.gear_friction_nm_s_per_rad);
 }
 
 // --- eigenvalues ---------------------------------------------------------------------------------

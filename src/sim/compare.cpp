@@ -128,7 +128,7 @@ std::string ride_table(const Comparison& c) {
       const Metrics& m = c.mean[i][j];
       const RideMetrics& r = m.ride;
       std::snprintf(buf, sizeof buf, "%-32s %-9s %-18s %5.1f %5.1f %7.3f %6.3f %6.2f %5.0f %6.1f %5.1f %5s\n",
-                    j == 0 ? c.scenarios[i].c_str() : "", to_string(c.controllers[j]),
+                    j == 0 ? c.scenarios[i].c_str() : "", to_string(c.controllers[j]).c_str(),
                     m.fell ? (std::string("FELL ") + to_string(r.fall_cause)).c_str() : "no", r.max_speed_kmh,
                     r.mean_speed_kmh, r.pitch_rmse_deg, r.peak_duty, r.duty_saturated_s, r.peak_current_a,
                     r.wh_per_km, r.pushback_s,
