@@ -78,7 +78,7 @@ void BM_amlfc_adapt_only(benchmark::State& state) {
     const bool repaired = core::detail::repair(*params_ptr, st_ptr->sys);
     core::AmlfcTelemetry<double, 5, 5> tel{.inf = seen[k]};
     tel.repaired = repaired;
-    auto out = core::detail::adapt(*params_ptr, *st_ptr, tel);
+    auto out = core::detail::adapt(*params_ptr, *st_ptr, tel, in.e_deg[k], in.de_dps[k]);
     benchmark::DoNotOptimize(out);
     k = next_index(k);
     if (k % kResetSteps == 0) *st_ptr = core::initial_state(*params_ptr);
