@@ -98,7 +98,7 @@ TEST(Ride, TheBatteryGivesWhatTheStateOfChargeLost) {
 
 TEST(Ride, TheClimbCostsWhatLiftingTheVehicleCosts) {
   // 200 m up 10 %: m g h with h = 200 sin(atan 0.1) = 19.9 m; the descent gives part of it back, so
-  // the hill ride costs at least the potential energy minus nothing and more than the flat ride.
+  // the hill ride costs more than the flat one, but less than the whole climb (regeneration).
   auto flat = load_scenario("ride/hill_10pct");
   flat.road.grade_profile.clear();
   const auto s = load_scenario("ride/hill_10pct");
