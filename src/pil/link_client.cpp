@@ -339,6 +339,13 @@ void LinkClient::load_lqg(const core::LqgParams<double>& p) {
   }
 }
 
+void LinkClient::load_supervisor(const core::SupervisorParams<float>& p) {
+  const int r = request(link::SupervisorMsg{p}, o_.retries);
+  if (r < 0) fail("the target did not answer the supervisor's thresholds");
+  if (r != static_cast<int>(link::AckResult::ok))
+    fail("the target refused the supervisor's thresholds (" + ack_name(r) + ")");
+}
+
 void LinkClient::configure(const link::ConfigMsg& c) {
   const int r = request(c, 0);
   if (r < 0) fail("the target did not answer the configuration");
@@ -365,6 +372,9 @@ sim::ControlReply LinkClient::step(const sim::ControlInput& in, sim::Sample& row
   else if (in.reading.rate_dps != core::to_units(gyro, m.gyro_counts))
     m.gyro_counts = core::quantise(gyro, in.reading.rate_dps).counts;
   if (in.rider_present) m.flags |= link::kRiderPresent;
+  if (in.half_pad) m.flags |= link::kHalfPad;
+  m.battery_v = static_cast<float>(in.battery_v);
+  m.motor_temp_c = static_cast<float>(in.motor_temp_c);
   m.ref_deg = static_cast<float>(in.ref_deg);
   m.ref_rate_dps = static_cast<float>(in.ref_rate_dps);
   m.ref_accel_dps2 = static_cast<float>(in.ref_accel_dps2);
@@ -413,6 +423,10 @@ sim::ControlReply LinkClient::step(const sim::ControlInput& in, sim::Sample& row
   out.fault = static_cast<core::Fault>(tel.fault);
   out.blocked = static_cast<core::Fault>(tel.blocked);
   out.ref_offset_deg = tel.ref_offset_deg;
+  out.warning = static_cast<core::Reason>(tel.warning);
+  out.pushback_reason = static_cast<core::Reason>(tel.pushback_reason);
+  out.mode = static_cast<core::Mode>(tel.mode);
+  out.mode_fault = static_cast<core::Fault>(tel.mode_fault);
   return out;
 }
 

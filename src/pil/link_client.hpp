@@ -135,6 +135,9 @@ public:
   void load_lqg(const core::LqgParams<double>& p);
   /// Sends the configuration; throws LinkError if it is refused or not answered.
   void configure(const link::ConfigMsg& c);
+  /// Sends the supervisor's thresholds (before configure(), which the target applies them with).
+  /// Throws LinkError if the target refuses them or does not answer.
+  void load_supervisor(const core::SupervisorParams<float>& p);
   sim::ControlReply step(const sim::ControlInput& in, sim::Sample& row) override;
   void parameter_fault() override;
   link::StatsMsg query_stats();

@@ -95,6 +95,7 @@ TargetSetup make_setup(const sim::Scenario& s, sim::ControllerKind kind) {
 
 void send_setup(LinkClient& client, const TargetSetup& setup) {
   if (setup.lqg) client.load_lqg(*setup.lqg);
+  client.load_supervisor(setup.config.supervisor);
   client.configure(setup.config);
 }
 

@@ -47,13 +47,13 @@ ExternalChain::ExternalChain(const ChainSetup& setup, ExternalController& contro
 
 ControlReply ExternalChain::step(const ControlInput& in, Sample& row) {
   core::ChainInput<double> ci = chain_input(in);
-  const core::ChainErrors<double> err = core::chain_errors(ci); // what the chain's own controllers get
+  const core::ChainErrors<double> err = chain_.errors(ci); // what the chain's own controllers get
   Observation obs;
   obs.t_s = in.t_s;
   obs.e_deg = err.e_deg;
   obs.de_dps = err.de_dps;
-  obs.theta_deg = ci.theta_deg;
-  obs.rate_dps = ci.rate_dps;
+  obs.theta_deg = err.sensed.theta_deg; // the supervisor's stand-ins in a degraded mode
+  obs.rate_dps = err.sensed.rate_dps;
   obs.ref_deg = ci.ref_deg;
   obs.ref_rate_dps = ci.ref_rate_dps;
   obs.y_err_m = ci.y_err_m;

@@ -26,9 +26,10 @@ namespace amlfc::sim {
 /// What an external controller sees at a control instant: what the built-in controllers get.
 struct Observation {
   double t_s = 0;             // [s] time of the control instant
-  double e_deg = 0;           // [deg] e = theta_ref - theta (readings), core::chain_errors: AMLFC's E
+  double e_deg = 0;           // [deg] e = theta_ref - theta (readings), core::ControlChain::errors: AMLFC's E
   double de_dps = 0;          // [deg/s] de = theta'_ref - theta' (gyro), AMLFC's DE
-  double theta_deg = 0;       // [deg] inclinometer reading, NaN when the sensor says it is invalid
+  double theta_deg = 0;       // [deg] inclinometer reading, NaN when the sensor says it is invalid;
+                              // in a degraded mode the supervisor's stand-in (docs/SUPERVISOR.md)
   double rate_dps = 0;        // [deg/s] gyro reading, likewise
   double ref_deg = 0;         // [deg] theta_ref of the outer loop, pushback included
   double ref_rate_dps = 0;    // [deg/s] theta'_ref

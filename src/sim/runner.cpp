@@ -396,7 +396,10 @@ core::ChainInput<double> chain_input(const ControlInput& in) {
   ci.y_err_m = in.y_err_m;
   ci.v_mps = in.v_mps;
   ci.rider_present = in.rider_present;
+  ci.half_pad = in.half_pad;
   ci.drive_duty = in.drive_duty;
+  ci.battery_v = in.battery_v;
+  ci.motor_temp_c = in.motor_temp_c;
   return ci;
 }
 
@@ -428,7 +431,11 @@ ControlReply chain_step(core::ControlChain<double>& chain, const core::ChainInpu
           r.safety.state,
           r.safety.fault,
           r.safety.blocked,
-          r.safety.theta_ref_offset_deg};
+          r.safety.theta_ref_offset_deg,
+          r.safety.warning,
+          r.safety.pushback_reason,
+          r.safety.mode,
+          r.safety.mode_fault};
 }
 
 ControlReply LocalChain::step(const ControlInput& in, Sample& row) {

@@ -112,8 +112,11 @@ struct ControlInput {
   Reading reading; // the host's own conversion after every sensor fault (NaN, stuck, offset)
   double ref_deg, ref_rate_dps, ref_accel_dps2; // theta_ref and its first two derivatives
   double y_err_m, v_mps;                        // y - y_target and y' (wheel encoder)
-  bool rider_present;                           // the footpad switch
+  bool rider_present;                           // the footpad: at least one half pressed
   double drive_duty;                            // current mode: the duty the drive needed last step
+  bool half_pad = false;                        // the footpad: only one half pressed
+  double battery_v = std::numeric_limits<double>::quiet_NaN();    // the pack's voltage; NaN: none
+  double motor_temp_c = std::numeric_limits<double>::quiet_NaN(); // the winding's; NaN: none
 };
 
 /// What it answers: the H-bridge command, and the values the CSV records.
@@ -124,9 +127,13 @@ struct ControlReply {
   double duty_cmd = 0;  // the duty before Algorithm 2, after the supervisor
   // The safety supervisor, which runs in the chain (docs/SUPERVISOR.md)
   core::SafetyState safety = core::SafetyState::disabled;
-  core::Fault fault = core::Fault::none;   // why it is in FAULT
-  core::Fault blocked = core::Fault::none; // in READY: what withheld the engage
-  double ref_offset_deg = 0;               // pushback, added to theta_ref from the next step on
+  core::Fault fault = core::Fault::none;             // why it is in FAULT
+  core::Fault blocked = core::Fault::none;           // in READY: what withheld the engage
+  double ref_offset_deg = 0;                         // pushback, added to theta_ref from the next step on
+  core::Reason warning = core::Reason::none;         // the rider's warning
+  core::Reason pushback_reason = core::Reason::none; // what the pushback heads for
+  core::Mode mode = core::Mode::normal;              // how RUNNING balances
+  core::Fault mode_fault = core::Fault::none;        // what started a degraded mode
 };
 
 /// The control chain behind one interface, for run() below. step() fills the sample's controller

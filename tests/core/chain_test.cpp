@@ -58,8 +58,8 @@ TEST(ControlChain, AnExternalControllersUIsMappedLikeAmlfcsAndANanIsAnInvalidOut
   auto in = tilted(1.0, -3.0);
   in.ref_deg = 0.5;
   in.ref_rate_dps = 1.0;
-  EXPECT_EQ(chain_errors(in).e_deg, 0.5 - 1.0); // e = theta_ref - theta
-  EXPECT_EQ(chain_errors(in).de_dps, 1.0 + 3.0); // de = theta'_ref - theta'
+  EXPECT_EQ(c.errors(in).e_deg, 0.5 - 1.0);  // e = theta_ref - theta
+  EXPECT_EQ(c.errors(in).de_dps, 1.0 + 3.0); // de = theta'_ref - theta'
   in.u_external = 0.3;
   auto out = c.step(in);
   EXPECT_TRUE(out.u.valid());
@@ -225,7 +225,8 @@ TEST(ControlChain, FloatCopyOfAConfigurationRoundsEveryValue) {
   EXPECT_EQ(f.amlfc.initial.e.mean[4], static_cast<float>(d.amlfc.initial.e.mean[4]));
   EXPECT_EQ(f.amlfc.initial.out[0][0], static_cast<float>(d.amlfc.initial.out[0][0]));
   EXPECT_EQ(f.k_out, 0.5f);
-  EXPECT_EQ(convert_config<double>(f).amlfc.initial, convert_config<double>(convert_config<float>(d)).amlfc.initial);
+  EXPECT_EQ(convert_config<double>(f).amlfc.initial,
+            convert_config<double>(convert_config<float>(d)).amlfc.initial);
   ControlChain<float> c;
   EXPECT_EQ(c.configure(f), ChainResult::ok);
 }

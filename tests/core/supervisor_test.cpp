@@ -40,6 +40,7 @@ template <typename T> struct Rig {
     in.rider_present = true;
     in.duty = T(0.1);
     in.duty_valid = true;
+    in.speed_kmh = T(2); // rolling at a walk: above the quick stop, below the degraded modes
   }
   SupervisorOutput<T> step() {
     SupervisorInput<T> x = in;

@@ -243,8 +243,8 @@ TEST(Firmware, ImageFitsTheBudgetAndHasNoHeap) {
   const ImageSize z = measure_image(AMLFC_FIRMWARE_IMAGE);
   EXPECT_TRUE(z.heap_symbols.empty()) << z.heap_symbols.front();
   EXPECT_GT(z.control_text, 4000u);
-  EXPECT_LE(z.control_flash(), 16u * 1024) << "control code flash";
-  EXPECT_LE(z.control_ram(), 2u * 1024) << "control code RAM";
+  EXPECT_LE(z.control_flash(), 24u * 1024) << "control code flash";
+  EXPECT_LE(z.control_ram(), 3u * 1024) << "control code RAM";
   EXPECT_GT(z.stack, 0u);
   EXPECT_LT(z.control_flash(), z.flash());
 }

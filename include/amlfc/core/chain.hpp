@@ -69,18 +69,23 @@ template <typename T> struct ChainInput {
   T ref_rate_dps = T(0);      // [deg/s] theta'_ref
   T y_err_m = T(0);           // [m] y - y_target (the LQG's outer loop)
   T v_mps = T(0);             // [m/s] y', the wheel encoder
-  bool rider_present = false; // the footpad switch
+  bool rider_present = false; // the footpad: at least one half pressed
+  bool half_pad = false;      // the footpad: only one of its halves pressed
   bool late = false;          // control instants were skipped: a missed deadline
   T drive_duty = T(0);        // [-] current mode: the duty the drive needs for its current (signed)
+  T battery_v = T(NAN);       // [V] the pack's voltage; not finite: none (no voltage limits)
+  T motor_temp_c = T(NAN);    // [degC] the winding's temperature; not finite: none
   T u_external = T(0);        // [-] external only: U computed outside, in AMLFC's normalised units
 };
 
-/// The controllers' inputs, e = theta_ref - theta and de = theta'_ref - theta' (docs/CONVENTIONS.md):
-/// the one place they are computed, so that an external controller gets exactly what ours get.
-template <typename T> struct ChainErrors { T e_deg, de_dps; };
-template <typename T> constexpr ChainErrors<T> chain_errors(const ChainInput<T>& in) {
-  return {in.ref_deg - in.theta_deg, in.ref_rate_dps - in.rate_dps};
-}
+/// The controllers' inputs, e = theta_ref - theta and de = theta'_ref - theta' (docs/CONVENTIONS.md),
+/// on the readings the supervisor gives the controller (its stand-ins in a degraded mode):
+/// ControlChain::errors() is the one place they are computed, so that an external controller gets
+/// exactly what ours get.
+template <typename T> struct ChainErrors {
+  T e_deg, de_dps;
+  Sensed<T> sensed; // the readings they were computed on
+};
 
 /// What one step gives: the motor command, and what a log records.
 template <typename T> struct ChainOutput {
@@ -237,6 +242,15 @@ public:
   bool configured() const { return configured_; }
   ControllerId controller() const { return id_; }
 
+  /// The controller's errors for this input: the supervisor's sense() picks the readings (its
+  /// stand-ins in a degraded mode). Called once per control instant, before step() (which calls it
+  /// itself if it was not): a second call returns the first's.
+  ChainErrors<T> errors(const ChainInput<T>& in) {
+    const Sensed<T> r =
+        sup_s_.sensed ? sup_s_.last_sensed : core::sense(sup_p_, sup_s_, supervisor_input(in));
+    return {in.ref_deg - r.theta_deg, in.ref_rate_dps - r.rate_dps, r};
+  }
+
   /// One control step. An unconfigured chain commands nothing (status bad_parameters, motor off).
   /// `clock` reads a cycle counter; the controller's own step is timed with it.
   template <typename Clock = NoClock> ChainOutput<T> step(const ChainInput<T>& in, Clock clock = {}) {
@@ -245,25 +259,15 @@ public:
       out.u.status = Status::bad_parameters;
       return out;
     }
-    const ChainErrors<T> err = chain_errors(in);
+    const ChainErrors<T> err = errors(in);
     const std::uint32_t c0 = clock();
-    out.u = controller_step(in, err.e_deg, err.de_dps, out);
+    out.u = controller_step(in, err, out);
     out.controller_cycles = clock() - c0;
-    SupervisorInput<T> si;
-    si.enable = true;
-    si.dt_s = ts_s_; // the step runs once per control instant; one that did not happen comes as `late`
-    si.deadline_missed = in.late;
-    si.theta_deg = in.theta_deg;
-    si.rate_dps = in.rate_dps;
-    si.tilt_counts = in.tilt_counts;
-    si.gyro_counts = in.gyro_counts;
-    si.rider_present = in.rider_present;
+    SupervisorInput<T> si = supervisor_input(in);
     si.duty_valid = out.u.valid();
     si.duty = out.u.valid() ? duty(out.u.u) : T(0); // invalid output: motor off
-    si.watch_drive_duty = current_mode_;
-    si.drive_duty = in.drive_duty;
-    out.safety = core::step(sup_p_, sup_s_, si); // 0 in every state but RUNNING, and finite
-    out.pwm = pwm_command(out.safety.duty);      // Algorithm 2
+    out.safety = core::step(sup_p_, sup_s_, si);    // 0 in every state but RUNNING, and finite
+    out.pwm = pwm_command(out.safety.duty);         // Algorithm 2
     return out;
   }
 
@@ -310,9 +314,31 @@ private:
                 std::is_trivially_destructible_v<Pid> && std::is_trivially_destructible_v<Afsmc> &&
                 std::is_trivially_destructible_v<Lqg>);
 
+  /// What the supervisor gets of an input (the controller's duty is added after its step).
+  SupervisorInput<T> supervisor_input(const ChainInput<T>& in) const {
+    SupervisorInput<T> si;
+    si.enable = true;
+    si.dt_s = ts_s_; // the step runs once per control instant; one that did not happen comes as `late`
+    si.deadline_missed = in.late;
+    si.theta_deg = in.theta_deg;
+    si.rate_dps = in.rate_dps;
+    si.tilt_counts = in.tilt_counts;
+    si.gyro_counts = in.gyro_counts;
+    si.rider_present = in.rider_present;
+    si.half_pad = in.half_pad;
+    si.watch_drive_duty = current_mode_;
+    si.drive_duty = in.drive_duty;
+    si.speed_kmh = in.v_mps * T(3.6);
+    si.battery_v = in.battery_v;
+    si.motor_temp_c = in.motor_temp_c;
+    return si;
+  }
+
   /// The configured controller's step, and what it reports for the log.
-  ControlOutput<T> controller_step(const ChainInput<T>& in, T e, T de, ChainOutput<T>& out) {
+  ControlOutput<T> controller_step(const ChainInput<T>& in, const ChainErrors<T>& err, ChainOutput<T>& out) {
     constexpr T deg_per_rad = T(180) / T(3.14159265358979323846);
+    const T e = err.e_deg, de = err.de_dps;
+    const T theta_deg = err.sensed.theta_deg, rate_dps = err.sensed.rate_dps;
     switch (id_) {
     case ControllerId::amlfc: {
       AmlfcTelemetry<T, Sets::n_e, Sets::n_de> tel;
@@ -333,14 +359,13 @@ private:
     case ControllerId::afsmc:
       // theta''_ref = 0: the outer loop's reference differenced twice carries y'', which the motor
       // voltage sets at once, so it would feed AFSMC's own previous output back (docs/BASELINES.md).
-      return core::step(slot_.afsmc.p, slot_.afsmc.s, AfsmcInput<T>{e, de, in.theta_deg, in.rate_dps, T(0)},
-                        ts_s_);
+      return core::step(slot_.afsmc.p, slot_.afsmc.s, AfsmcInput<T>{e, de, theta_deg, rate_dps, T(0)}, ts_s_);
     case ControllerId::lqg:
       // The readings in SI, and theta_ref as e + theta (to rounding): the LQG tracks the shared outer
       // loop's lean, which eq. 23 measures every controller against.
       return core::step(slot_.lqg.p, slot_.lqg.s,
-                        LqgInput<T>{in.theta_deg / deg_per_rad, in.rate_dps / deg_per_rad, in.y_err_m,
-                                    in.v_mps, (e + in.theta_deg) / deg_per_rad});
+                        LqgInput<T>{theta_deg / deg_per_rad, rate_dps / deg_per_rad, in.y_err_m, in.v_mps,
+                                    (e + theta_deg) / deg_per_rad});
     case ControllerId::external: // not finite: the invalid-output path (motor off, supervisor fault)
       if (std::isfinite(in.u_external)) return {in.u_external, Status::ok};
       return {T(0), Status::non_finite_output};

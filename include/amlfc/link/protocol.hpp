@@ -35,7 +35,11 @@ inline constexpr std::uint8_t kSync0 = 0xA5;
 inline constexpr std::uint8_t kSync1 = 0x5A;
 /// 2: the safety supervisor runs on the target (its thresholds in ConfigMsg, the footpad in
 /// SampleMsg, its state, fault and pushback offset in TelemetryMsg).
-inline constexpr std::uint8_t kVersion = 3;    // 3: the current drive (kCurrentMode, SampleMsg::drive_duty)
+/// 3: the current drive (kCurrentMode, SampleMsg::drive_duty).
+/// 4: the pushback family, warnings, reasons and degraded modes: the thresholds travel in their own
+/// frame (SupervisorMsg), the samples carry speed, battery, temperature and the half footpad, the
+/// telemetry the warning, the pushback's reason and the mode.
+inline constexpr std::uint8_t kVersion = 4;
 inline constexpr std::size_t kHeaderBytes = 7; // sync0 sync1 version type length seq(2)
 inline constexpr std::size_t kCrcBytes = 2;
 
@@ -142,12 +146,13 @@ struct Sizer {
 
 enum class FrameType : std::uint8_t {
   // host -> target
-  config = 0x01,    // controller and parameters; answered by ack
-  sample = 0x02,    // one control instant: ADC counts and the outer loop's values; answered by telemetry
-  fault = 0x03,     // inject the parameter fault of the parameter-uncertainty scenario; answered by ack
-  query = 0x04,     // ask for the counters; answered by stats
-  stop = 0x05,      // end the run: the target answers ack, then exits (semihosting) with code 0
-  lqg_block = 0x06, // part of the LQG's parameters, sent before the config of an lqg run; answered by ack
+  config = 0x01,     // controller and parameters; answered by ack
+  sample = 0x02,     // one control instant: ADC counts and the outer loop's values; answered by telemetry
+  fault = 0x03,      // inject the parameter fault of the parameter-uncertainty scenario; answered by ack
+  query = 0x04,      // ask for the counters; answered by stats
+  stop = 0x05,       // end the run: the target answers ack, then exits (semihosting) with code 0
+  lqg_block = 0x06,  // part of the LQG's parameters, sent before the config of an lqg run; answered by ack
+  supervisor = 0x07, // the safety supervisor's thresholds, sent before the config; answered by ack
   // target -> host
   hello = 0x80,     // sent once at boot
   ack = 0x81,       // config, fault or stop done (or refused)
@@ -181,6 +186,7 @@ enum class AckResult : std::uint8_t {
 inline constexpr std::uint8_t kTiltInvalid = 0x01;
 inline constexpr std::uint8_t kGyroInvalid = 0x02;
 inline constexpr std::uint8_t kRiderPresent = 0x04;
+inline constexpr std::uint8_t kHalfPad = 0x08; // only one half of the footpad is pressed
 /// Config flag bits. kEngaged starts the supervisor in RUNNING with its soft start done (a
 /// scenario that begins mid-ride); without it the supervisor starts DISABLED and the rider must
 /// engage it (READY, then the engage gate).
@@ -221,7 +227,9 @@ struct ConfigMsg {
   // PID (the scenario's [pid] keys, or the tuned gains)
   float kp = 0.2f, ki = 0.1f, kd = 0.2f, u_max = 1, i_limit = 10;
   // lqg: the LQG's parameters come before this frame, in lqg_block frames (link/lqg_blocks.hpp)
-  // The safety supervisor's thresholds (the scenario's [supervisor] keys)
+  // The safety supervisor's thresholds (the scenario's [supervisor] keys). Not in this frame's
+  // payload (they would not fit its one-byte length): they travel in a SupervisorMsg before it,
+  // and the target fills them in from the last one it accepted (defaults if none).
   core::SupervisorParams<float> supervisor{};
   template <typename S, typename V> static constexpr void visit(S& s, V& v) {
     v(s.controller);
@@ -247,7 +255,16 @@ struct ConfigMsg {
     v(s.kd);
     v(s.u_max);
     v(s.i_limit);
-    core::for_each_param(s.supervisor, s.supervisor, [&v](auto& x, auto&) { v(x); });
+  }
+};
+
+/// The safety supervisor's thresholds (core::SupervisorParams, in for_each_param's order). The
+/// target refuses a set valid_params() rejects (ack bad_config) and keeps the previous one.
+struct SupervisorMsg {
+  static constexpr FrameType type = FrameType::supervisor;
+  core::SupervisorParams<float> p{};
+  template <typename S, typename V> static constexpr void visit(S& s, V& v) {
+    core::for_each_param(s.p, s.p, [&v](auto& x, auto&) { v(x); });
   }
 };
 
@@ -257,13 +274,15 @@ struct SampleMsg {
   static constexpr FrameType type = FrameType::sample;
   std::uint16_t tilt_counts = 0;
   std::uint16_t gyro_counts = 0;
-  std::uint8_t flags = 0;   // kTiltInvalid, kGyroInvalid, kRiderPresent
+  std::uint8_t flags = 0;   // kTiltInvalid, kGyroInvalid, kRiderPresent, kHalfPad
   float ref_deg = 0;        // theta_ref, with the supervisor's pushback offset already added
   float ref_rate_dps = 0;   // theta'_ref
   float ref_accel_dps2 = 0; // theta''_ref
   float y_err_m = 0;        // y - y_target
   float v_mps = 0;          // y'
   float drive_duty = 0;     // current mode: the duty the drive needed for its current (signed)
+  float battery_v = NAN;    // the pack's voltage; NaN: none (no voltage limits)
+  float motor_temp_c = NAN; // the winding's temperature; NaN: none
   template <typename S, typename V> static constexpr void visit(S& s, V& v) {
     v(s.tilt_counts);
     v(s.gyro_counts);
@@ -274,6 +293,8 @@ struct SampleMsg {
     v(s.y_err_m);
     v(s.v_mps);
     v(s.drive_duty);
+    v(s.battery_v);
+    v(s.motor_temp_c);
   }
 };
 
@@ -288,6 +309,10 @@ struct TelemetryMsg {
   std::uint8_t safety = 0;               // core::SafetyState of the supervisor after this step
   std::uint8_t fault = 0;                // core::Fault: why it is in FAULT (none otherwise)
   std::uint8_t blocked = 0;              // core::Fault: in READY, what withheld the engage
+  std::uint8_t warning = 0;              // core::Reason: the rider's warning (0: quiet)
+  std::uint8_t pushback_reason = 0;      // core::Reason: the modifier the offset heads for
+  std::uint8_t mode = 0;                 // core::Mode: how RUNNING balances
+  std::uint8_t mode_fault = 0;           // core::Fault: what started a degraded mode
   float ref_offset_deg = 0;              // the supervisor's pushback: the host adds it to theta_ref
   float u = 0;                           // the controller's output (U, volts for AFSMC, duty for LQR)
   float duty_cmd = 0;                    // the duty before Algorithm 2
@@ -306,6 +331,10 @@ struct TelemetryMsg {
     v(s.safety);
     v(s.fault);
     v(s.blocked);
+    v(s.warning);
+    v(s.pushback_reason);
+    v(s.mode);
+    v(s.mode_fault);
     v(s.ref_offset_deg);
     v(s.u);
     v(s.duty_cmd);
@@ -407,6 +436,7 @@ constexpr int payload_length(std::uint8_t type) {
   case FrameType::config: return static_cast<int>(payload_size<ConfigMsg>());
   case FrameType::sample: return static_cast<int>(payload_size<SampleMsg>());
   case FrameType::lqg_block: return static_cast<int>(payload_size<LqgBlockMsg>());
+  case FrameType::supervisor: return static_cast<int>(payload_size<SupervisorMsg>());
   case FrameType::fault:
   case FrameType::query:
   case FrameType::stop: return 0;
@@ -419,9 +449,11 @@ constexpr int payload_length(std::uint8_t type) {
   return -1;
 }
 
-inline constexpr std::size_t kMaxPayload = payload_size<TelemetryMsg>() > payload_size<ConfigMsg>()
-                                               ? payload_size<TelemetryMsg>()
-                                               : payload_size<ConfigMsg>();
+namespace detail {
+constexpr std::size_t larger(std::size_t a, std::size_t b) { return a > b ? a : b; }
+} // namespace detail
+inline constexpr std::size_t kMaxPayload = detail::larger(
+    payload_size<TelemetryMsg>(), detail::larger(payload_size<ConfigMsg>(), payload_size<SupervisorMsg>()));
 static_assert(kMaxPayload <= 255, "the length field is one byte");
 static_assert(payload_size<StatsMsg>() <= kMaxPayload && payload_size<SampleMsg>() <= kMaxPayload);
 static_assert(payload_size<LqgBlockMsg>() <= kMaxPayload, "an LQG block is no longer than the longest frame");

@@ -97,6 +97,9 @@ public:
     ci.v_mps = T(in.v_mps);
     ci.drive_duty = T(in.drive_duty);
     ci.rider_present = (in.flags & kRiderPresent) != 0;
+    ci.half_pad = (in.flags & kHalfPad) != 0;
+    ci.battery_v = T(in.battery_v);
+    ci.motor_temp_c = T(in.motor_temp_c);
     ci.late = late;
     // The period is the configured one: the step runs once per control instant (in a
     // processor-in-the-loop run the host's plant is the clock). The link watchdog (Station::poll)
@@ -106,6 +109,10 @@ public:
     out.safety = static_cast<std::uint8_t>(r.safety.state);
     out.fault = static_cast<std::uint8_t>(r.safety.fault);
     out.blocked = static_cast<std::uint8_t>(r.safety.blocked);
+    out.warning = static_cast<std::uint8_t>(r.safety.warning);
+    out.pushback_reason = static_cast<std::uint8_t>(r.safety.pushback_reason);
+    out.mode = static_cast<std::uint8_t>(r.safety.mode);
+    out.mode_fault = static_cast<std::uint8_t>(r.safety.mode_fault);
     out.ref_offset_deg = float(r.safety.theta_ref_offset_deg);
     out.pwm_reg = r.pwm.reg;
     out.forward = r.pwm.forward ? 1 : 0;
@@ -191,9 +198,10 @@ private:
   Control& control_;
   Board& board_;
   Decoder decoder_;
-  SequenceTracker rx_seq_;            // the host's requests after the configuration: samples, faults, queries
-  bool skipped_ = false;              // a gap showed on a request that was not a sample
-  std::uint16_t last_sample_seq_ = 0; // the last sample stepped, for the safe report
+  SequenceTracker rx_seq_; // the host's requests after the configuration: samples, faults, queries
+  core::SupervisorParams<float> supervisor_{}; // the last SupervisorMsg accepted (defaults before one)
+  bool skipped_ = false;                       // a gap showed on a request that was not a sample
+  std::uint16_t last_sample_seq_ = 0;          // the last sample stepped, for the safe report
   std::uint16_t tx_seq_ = 0;
   TargetState state_ = TargetState::unconfigured;
   std::uint32_t last_sample_ms_ = 0;
@@ -217,9 +225,18 @@ private:
 
   void handle(const Frame& f, std::uint32_t now_ms) {
     switch (f.type) {
+    case FrameType::supervisor: {
+      SupervisorMsg m{};
+      if (!decode(f.payload, m)) return;
+      const bool ok = core::valid_params(m.p); // a refused set leaves the previous one
+      if (ok) supervisor_ = m.p;
+      ack(f, ok ? AckResult::ok : AckResult::bad_config);
+      return;
+    }
     case FrameType::config: {
       ConfigMsg c{};
       if (!decode(f.payload, c)) return;
+      c.supervisor = supervisor_; // the thresholds come in their own frame, before
       const AckResult r = control_.configure(c);
       if (r == AckResult::ok) {
         timeout_ms_ = c.link_timeout_ms;
