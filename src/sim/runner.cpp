@@ -67,6 +67,7 @@ public:
         current_mode_(s.drive.mode == DriveMode::current), i_full_a_(s.wip.current_limit_a),
         wind_(s.environment, s.seed * 2 + 3), battery_(s.battery) {
     m_.riding = riding_;
+    if (s.thermal.enabled) thermal_.emplace(s.thermal, dt_);
     if (!s.lean.speed_profile.empty()) lean_.emplace(s.lean, lean_plant(s.wip));
     sensors_.reset(x_.theta_rad, x_.omega_rps); // the analogue filters were on before t = 0
     // A scenario starts mid-ride (RUNNING, soft start done) unless initial.engaged = false.
@@ -120,6 +121,12 @@ private:
   std::optional<RiderLean> lean_;
   double lean_rad_ = 0, lean_rate_rps_ = 0, power_prev_w_ = 0, headwind_mps_ = 0;
   double sum_pitch2_ = 0, last_duty_limit_t_ = -1e9, last_current_limit_t_ = -1e9;
+  std::optional<MotorThermal> thermal_;
+  bool half_pad_ = false;   // a footpad_half event is active
+  bool have_reply_ = false; // prev_ holds the previous control instant's reply
+  ControlReply prev_;       // for the supervisor's events
+  double first_warning_t_ = std::numeric_limits<double>::quiet_NaN();
+  double mode_y_m_ = 0; // where the degraded mode began
 
   /// The one-shot events due by t.
   void fire_events(double t) {
@@ -164,9 +171,23 @@ private:
     apply_sensor_faults(s_.events, t, raw, reading, sensors_, stuck_);
     const Reference r = outer_loop(t);
     Sample row{};
-    const ControlReply c = port_.step({t, raw, reading, r.ref_deg, r.ref_rate_dps, r.ref_accel_dps2,
-                                       x_.y_m - r.y_target_m, x_.v_mps, rider_present_, aux_.duty_needed},
-                                      row);
+    half_pad_ = false;
+    for (const Event& e : s_.events)
+      half_pad_ = half_pad_ || (e.type == EventType::footpad_half && active(e, t));
+    ControlInput in{t,
+                    raw,
+                    reading,
+                    r.ref_deg,
+                    r.ref_rate_dps,
+                    r.ref_accel_dps2,
+                    x_.y_m - r.y_target_m,
+                    x_.v_mps,
+                    rider_present_,
+                    aux_.duty_needed};
+    in.half_pad = half_pad_ && rider_present_;
+    if (s_.battery.enabled) in.battery_v = supply_v();
+    if (thermal_) in.motor_temp_c = thermal_->temp_c();
+    const ControlReply c = port_.step(in, row);
     duty_cmd_ = c.duty_cmd; // 0 unless RUNNING, and never a non-finite duty
     pushback_deg_ = c.ref_offset_deg;
     in_.duty = core::duty_from_pwm<double>(c.pwm); // Algorithm 2's register, as the H-bridge applies it
@@ -210,6 +231,10 @@ private:
       row.soc = s_.battery.enabled ? battery_.soc() : std::numeric_limits<double>::quiet_NaN();
       row.grade_pct = grade_pct_at(s_.road, x_.y_m);
       row.headwind_mps = headwind_mps_;
+      row.warning = static_cast<int>(c.warning);
+      row.pushback_reason = static_cast<int>(c.pushback_reason);
+      row.sup_mode = static_cast<int>(c.mode);
+      row.motor_temp_c = in.motor_temp_c;
       res_.samples.push_back(row);
     }
   }
@@ -222,8 +247,13 @@ private:
       m_.fault_t_s = t;
     }
     const bool running = c.safety == core::SafetyState::running;
-    if (!running && std::isnan(m_.motor_off_t_s)) m_.motor_off_t_s = was_running_ ? t : 0; // 0: it never ran
+    if (!running && std::isnan(m_.motor_off_t_s)) {
+      m_.motor_off_t_s = was_running_ ? t : 0; // 0: it never ran
+      m_.motor_off_speed_kmh = std::abs(x_.v_mps) * 3.6;
+      if (m_.mode != core::Mode::normal) m_.stop_distance_m = std::abs(x_.y_m - mode_y_m_);
+    }
     was_running_ = running;
+    supervisor_events(t, c);
     m_.final_state = c.safety;
     // The true platform pitch (the COM angle for the paper's scenarios, which have no lean).
     const double e_deg = r.ref_deg - pitch_deg;
@@ -238,6 +268,39 @@ private:
       sum_pitch2_ += e_deg * e_deg;
       if (c.ref_offset_deg != 0) m_.ride.pushback_s += ts_;
     }
+  }
+
+  /// The supervisor's changes of state, mode, pushback and warning, with their reasons, and the
+  /// figures counted from them.
+  void supervisor_events(double t, const ControlReply& c) {
+    auto log = [&](const char* what, const char* value, const char* reason) {
+      res_.events.push_back({t, what, value, reason});
+    };
+    const ControlReply p = have_reply_ ? prev_ : ControlReply{};
+    if (!have_reply_ || c.safety != p.safety || c.fault != p.fault)
+      log("state", core::to_string(c.safety), core::to_string(c.fault));
+    if (c.mode != p.mode) log("mode", core::to_string(c.mode), core::to_string(c.mode_fault));
+    if (c.pushback_reason != p.pushback_reason) log("pushback", core::to_string(c.pushback_reason), "none");
+    if (c.warning != p.warning) log("warning", core::to_string(c.warning), "none");
+    if (c.mode != core::Mode::normal && m_.mode == core::Mode::normal) {
+      m_.mode = c.mode;
+      m_.mode_fault = c.mode_fault;
+      m_.mode_t_s = t;
+      mode_y_m_ = x_.y_m;
+    }
+    RideMetrics& r = m_.ride;
+    if (c.warning != core::Reason::none) {
+      if (p.warning == core::Reason::none) ++r.warnings;
+      if (std::isnan(first_warning_t_)) first_warning_t_ = t;
+      r.warning_s += ts_;
+    }
+    if (c.pushback_reason != core::Reason::none && p.pushback_reason == core::Reason::none)
+      ++r.pushback_toggles;
+    if (c.pushback_reason == core::Reason::duty && std::isnan(r.duty_pushback_t_s)) r.duty_pushback_t_s = t;
+    if (c.pushback_reason == core::Reason::low_voltage && std::isnan(r.lv_pushback_t_s))
+      r.lv_pushback_t_s = t;
+    prev_ = c;
+    have_reply_ = true;
   }
 
   /// One plant step of dt with RK4, the rider's and the events' forces, and the sensors' sample.
@@ -258,6 +321,11 @@ private:
     x_ = rk4(derivative, x_, dt_);
     if (aux_.current_limited || std::abs(duty_cmd_) >= 1) ++saturated_steps_;
     if (riding_) ride_account(t);
+    if (thermal_) {
+      const double temp_c = thermal_->step(aux_.current_a, wip_.motor_resistance_ohm);
+      m_.ride.peak_motor_temp_c =
+          std::isnan(m_.ride.peak_motor_temp_c) ? temp_c : std::max(m_.ride.peak_motor_temp_c, temp_c);
+    }
     const PlatformPitch pitch = platform_pitch(x_, lean_rad_, lean_rate_rps_);
     sensors_.sample(pitch.theta_rad, pitch.omega_rps, aux_.accel_mps2, sensor_rng_);
     m_.peak_theta_deg = std::max(m_.peak_theta_deg, std::abs(x_.theta_rad) * kDegPerRad);
@@ -270,6 +338,8 @@ private:
     const double theta_deg = std::abs(x_.theta_rad) * kDegPerRad;
     m_.fell = theta_deg > s_.run.fall_angle_deg || !std::isfinite(x_.theta_rad);
     if (m_.fell && riding_) {
+      m_.ride.fall_speed_kmh = std::abs(x_.v_mps) * 3.6;
+      if (!std::isnan(first_warning_t_)) m_.ride.warning_lead_s = t - first_warning_t_;
       constexpr double kCauseWindowS = 1.0;
       m_.ride.fall_cause = !std::isfinite(x_.theta_rad)                 ? FallCause::not_finite
                            : t - last_duty_limit_t_ <= kCauseWindowS    ? FallCause::duty_limit
@@ -290,7 +360,15 @@ private:
   void ride_inputs() {
     headwind_mps_ = wind_.step(dt_);
     in_.road = road_load(s_.road, x_.y_m, headwind_mps_);
-    if (lean_) {
+    if (lean_ && !rider_present_) {
+      // The rider has stepped off: the lean of what stays on goes to 0 at the lean's rate limit
+      // (the COM moves to the vehicle's own as the rider's mass leaves).
+      const double max_step = s_.lean.lean_rate_max_dps / kDegPerRad * dt_;
+      const double step = std::clamp(-lean_rad_, -max_step, max_step);
+      lean_rad_ += step;
+      lean_rate_rps_ = step / dt_;
+      in_.lean_rate_rps = lean_rate_rps_;
+    } else if (lean_) {
       const Lean l = lean_->step(dt_, {x_.v_mps, pushback_deg_, road_moment_nm(x_, in_.road, wip_)});
       lean_rad_ = l.lean_rad;
       lean_rate_rps_ = l.lean_rate_rps;
@@ -374,7 +452,15 @@ std::vector<NamedValue> ride_values(const RideMetrics& r) {
           {"wh_per_km", r.wh_per_km},
           {"pitch_rmse_deg", r.pitch_rmse_deg},
           {"pushback_s", r.pushback_s},
-          {"soc_end", r.soc_end}};
+          {"soc_end", r.soc_end},
+          {"warnings", r.warnings},
+          {"warning_s", r.warning_s},
+          {"warning_lead_s", r.warning_lead_s},
+          {"fall_speed_kmh", r.fall_speed_kmh},
+          {"pushback_toggles", r.pushback_toggles},
+          {"duty_pushback_t_s", r.duty_pushback_t_s},
+          {"lv_pushback_t_s", r.lv_pushback_t_s},
+          {"peak_motor_temp_c", r.peak_motor_temp_c}};
 }
 
 LocalChain::LocalChain(const ChainSetup& setup) {
@@ -462,7 +548,8 @@ std::string to_csv(const RunResult& r) {
       out += "," + std::string(g) + "_" + std::to_string(k) + (g[0] == 'e' ? "_deg" : "_dps");
   out += ",beta_m,beta_v,p_e_deg,sup_state,sup_fault,ref_offset_deg,speed_kmh,lean_deg,com_deg,duty_needed,"
          "battery_v,soc,grade_pct,headwind_mps";
-  out += ",beta_m_applied,beta_v_applied,bound_m,bound_v,rate_limit,plant_accel_dps2\n";
+  out += ",beta_m_applied,beta_v_applied,bound_m,bound_v,rate_limit,plant_accel_dps2,warning,pushback_reason,"
+         "sup_mode,motor_temp_c\n";
   char buf[64];
   auto num = [&](double v) {
     std::snprintf(buf, sizeof buf, "%.10g,", v);
@@ -490,6 +577,9 @@ std::string to_csv(const RunResult& r) {
     for (double v : {s.beta_m_applied, s.beta_v_applied, s.bound_m, s.bound_v}) num(v);
     out += std::to_string(s.rate_limit) + ",";
     num(s.plant_accel_dps2);
+    out += std::to_string(s.warning) + "," + std::to_string(s.pushback_reason) + "," +
+           std::to_string(s.sup_mode) + ",";
+    num(s.motor_temp_c);
     out.back() = '\n';
   }
   return out;
@@ -517,7 +607,16 @@ std::string to_json(const RunResult& r) {
                       {"simulated_s", m.simulated_s},
                       {"adapt_cap_fraction", finite_or_null(m.adapt_cap_fraction)},
                       {"adapt_bound_fraction", finite_or_null(m.adapt_bound_fraction)},
-                      {"adapt_deadzone_fraction", finite_or_null(m.adapt_deadzone_fraction)}};
+                      {"adapt_deadzone_fraction", finite_or_null(m.adapt_deadzone_fraction)},
+                      {"mode", core::to_string(m.mode)},
+                      {"mode_fault", core::to_string(m.mode_fault)},
+                      {"mode_t_s", finite_or_null(m.mode_t_s)},
+                      {"stop_distance_m", finite_or_null(m.stop_distance_m)},
+                      {"motor_off_speed_kmh", finite_or_null(m.motor_off_speed_kmh)}};
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : r.events)
+    events.push_back({{"t_s", e.t_s}, {"what", e.what}, {"value", e.value}, {"reason", e.reason}});
+  j["supervisor_events"] = std::move(events);
   if (m.riding) { // docs/RIDING.md, "Ride metrics"
     for (const auto& v : ride_values(m.ride)) j[v.name] = finite_or_null(v.value);
     j["fall_cause"] = to_string(m.ride.fall_cause);

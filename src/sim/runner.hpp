@@ -36,6 +36,20 @@ struct Sample {
   // limited beta_m (core::RateLimit's code) and the plant-gain estimate [deg/s^2 per U].
   double beta_m_applied, beta_v_applied, bound_m, bound_v, plant_accel_dps2;
   int rate_limit;
+  // The supervisor's verdict (docs/SUPERVISOR.md): the warning and the pushback's reason
+  // (core::Reason codes), the mode (core::Mode) and the winding's temperature (NaN without one).
+  int warning, pushback_reason, sup_mode;
+  double motor_temp_c;
+};
+
+/// A change of the supervisor's verdict and its reason (docs/SUPERVISOR.md, "Reasons"): what
+/// changed ("state", "mode", "pushback", "warning"), its new value (a SafetyState, Mode or Reason
+/// name) and why (the Fault for a state or mode change; "none" otherwise).
+struct SupervisorEvent {
+  double t_s = 0;
+  const char* what = "";
+  const char* value = "";
+  const char* reason = "none";
 };
 
 /// Why a run fell (Metrics::fall_cause).
@@ -62,6 +76,15 @@ struct RideMetrics {
   double pitch_rmse_deg = 0; // platform pitch against theta_ref (with its pushback), every sample
   double pushback_s = 0;     // time with a pushback offset on theta_ref
   double soc_end = std::numeric_limits<double>::quiet_NaN(); // NaN without a battery
+  // The supervisor's warnings and pushbacks (docs/SUPERVISOR.md)
+  double warnings = 0;                                              // how many times the warning started
+  double warning_s = 0;                                             // time with a warning
+  double warning_lead_s = std::numeric_limits<double>::quiet_NaN(); // first warning to the fall; NaN: no fall
+  double fall_speed_kmh = std::numeric_limits<double>::quiet_NaN(); // speed at the fall; NaN: no fall
+  double pushback_toggles = 0; // how many times a pushback started (from none)
+  double duty_pushback_t_s = std::numeric_limits<double>::quiet_NaN(); // first duty pushback; NaN: none
+  double lv_pushback_t_s = std::numeric_limits<double>::quiet_NaN();   // first low-voltage pushback
+  double peak_motor_temp_c = std::numeric_limits<double>::quiet_NaN(); // NaN without the thermal model
   FallCause fall_cause = FallCause::none;
 };
 /// The ride's numbers by their JSON names, in the order run --json and sweep rows print them
@@ -87,6 +110,13 @@ struct Metrics {
   double fault_t_s = std::numeric_limits<double>::quiet_NaN();     // when; NaN if never
   double motor_off_t_s = std::numeric_limits<double>::quiet_NaN(); // RUNNING ended (0: never ran)
   core::SafetyState final_state = core::SafetyState::running;
+  // Degraded modes (docs/SUPERVISOR.md): the first one, when and why it began, how far the vehicle
+  // went from then until the motor went off, and how fast it was going then.
+  core::Mode mode = core::Mode::normal;
+  core::Fault mode_fault = core::Fault::none;
+  double mode_t_s = std::numeric_limits<double>::quiet_NaN();
+  double stop_distance_m = std::numeric_limits<double>::quiet_NaN();
+  double motor_off_speed_kmh = std::numeric_limits<double>::quiet_NaN();
   bool riding = false; // the scenario rides: `ride` holds its figures
   RideMetrics ride;
   // AMLFC: the fractions of adapting steps whose beta_m the cap, the bound or the dead zone set
@@ -100,7 +130,8 @@ struct RunResult {
   std::string scenario;
   std::string controller;
   Metrics metrics;
-  std::vector<Sample> samples; // filled when asked for
+  std::vector<Sample> samples;         // filled when asked for
+  std::vector<SupervisorEvent> events; // always
 };
 
 /// What the control chain gets at a control instant. The chain runs in this process

@@ -13,8 +13,8 @@
 #include <toml++/toml.h>
 
 #include "io/io.hpp"
-#include "sim/initial_fis.hpp"
 #include "sim/builtin_scenarios.hpp"
+#include "sim/initial_fis.hpp"
 
 namespace amlfc::sim {
 namespace {
@@ -80,8 +80,8 @@ constexpr Field<Pid> kPidFields[] = {
 };
 
 constexpr const char* kUnknownSection = "unknown section: use scenario, initial, target, outer, vehicle, "
-                                        "drive, rider, road, environment, battery, sensors, controller, "
-                                        "pid, supervisor, expect or [[events]]";
+                                        "drive, rider, road, environment, battery, thermal, sensors, "
+                                        "controller, pid, supervisor, expect or [[events]]";
 
 using Sup = core::SupervisorParams<double>;
 constexpr Field<Sup> kSupervisorFields[] = {
@@ -101,7 +101,61 @@ constexpr Field<Sup> kSupervisorFields[] = {
     {"pushback_duty", &Sup::pushback_duty, 1e-3, 1, "-", "|duty| above this raises the nose"},
     {"pushback_deg", &Sup::pushback_deg, 0, 15, "deg", "size of the nose-up offset; 0: off"},
     {"pushback_rate_dps", &Sup::pushback_rate_dps, 1e-3, 100, "deg/s", "rate of the offset"},
-    {"pushback_release_dps", &Sup::pushback_release_dps, 1e-3, 100, "deg/s", "rate back to 0"},
+    {"pushback_release_dps", &Sup::pushback_release_dps, 1e-3, 100, "deg/s",
+     "rate back to 0, every pushback"},
+    {"warn_duty", &Sup::warn_duty, 1e-3, 1, "-", "|duty| above this warns (below pushback_duty)"},
+    {"speed_kmh", &Sup::speed_kmh, 1e-3, 200, "km/h", "|speed| above this raises the nose"},
+    {"warn_speed_kmh", &Sup::warn_speed_kmh, 1e-3, 200, "km/h", "warns above this (below speed_kmh)"},
+    {"speed_deg", &Sup::speed_deg, 0, 15, "deg", "size of the speed pushback; 0: off"},
+    {"speed_rate_dps", &Sup::speed_rate_dps, 1e-3, 100, "deg/s", "its rate"},
+    {"cells", &Sup::cells, 1, 40, "cells", "in series, for the per-cell voltages"},
+    {"hv_cell_v", &Sup::hv_cell_v, 2, 5, "V", "per cell above this raises the nose"},
+    {"warn_hv_cell_v", &Sup::warn_hv_cell_v, 2, 5, "V", "warns above this (below hv_cell_v)"},
+    {"hv_deg", &Sup::hv_deg, 0, 15, "deg", "size of the high-voltage pushback; 0: off"},
+    {"hv_rate_dps", &Sup::hv_rate_dps, 1e-3, 100, "deg/s", "its rate"},
+    {"lv_cell_v", &Sup::lv_cell_v, 2, 5, "V", "filtered per cell below this raises the nose"},
+    {"warn_lv_cell_v", &Sup::warn_lv_cell_v, 2, 5, "V", "warns below this (above lv_cell_v)"},
+    {"lv_deg", &Sup::lv_deg, 0, 15, "deg", "size of the low-voltage pushback; 0: off"},
+    {"lv_rate_dps", &Sup::lv_rate_dps, 1e-3, 100, "deg/s", "its rate"},
+    {"lv_filter_s", &Sup::lv_filter_s, 0, 60, "s", "low-pass of the voltage the low limits judge"},
+    {"lv_release_v", &Sup::lv_release_v, 0, 1, "V", "per cell above lv_cell_v before it lets go"},
+    {"temp_motor_c", &Sup::temp_motor_c, -50, 250, "degC", "winding above this raises the nose"},
+    {"warn_temp_motor_c", &Sup::warn_temp_motor_c, -50, 250, "degC", "warns above this (below temp_motor_c)"},
+    {"temp_deg", &Sup::temp_deg, 0, 15, "deg", "size of the temperature pushback; 0: off"},
+    {"temp_rate_dps", &Sup::temp_rate_dps, 1e-3, 100, "deg/s", "its rate"},
+    {"walk_kmh", &Sup::walk_kmh, 0, 50, "km/h", "above this a fault degrades instead of cutting"},
+    {"stop_deg", &Sup::stop_deg, 1e-3, 15, "deg", "largest size of the stop pushback"},
+    {"stop_gain_deg_per_kmh", &Sup::stop_gain_deg_per_kmh, 1e-3, 10, "deg/(km/h)", "stop pushback per km/h"},
+    {"stop_rate_dps", &Sup::stop_rate_dps, 1e-3, 100, "deg/s", "its rate"},
+    {"stop_done_kmh", &Sup::stop_done_kmh, 1e-3, 10, "km/h", "a stop is done below this"},
+    {"stop_hold_s", &Sup::stop_hold_s, 0, 5, "s", "for this long"},
+    {"rate_track_s", &Sup::rate_track_s, 0.001, 1, "s", "gyro lost: time constant of the rate tracker"},
+    {"bias_tau_s", &Sup::bias_tau_s, 0.1, 1000, "s", "time constant of the gyro bias estimate"},
+    {"dead_reckon_s", &Sup::dead_reckon_s, 1e-3, 120, "s", "inclinometer lost: longest time on the gyro"},
+    {"half_pad_kmh", &Sup::half_pad_kmh, 0, 50, "km/h", "half the footpad off ends a ride only below this"},
+    {"half_pad_hold_s", &Sup::half_pad_hold_s, 0, 5, "s", "for this long"},
+    {"quickstop_kmh", &Sup::quickstop_kmh, 0, 10, "km/h", "below this ... (0: no quick stop)"},
+    {"quickstop_deg", &Sup::quickstop_deg, 1e-3, 90, "deg", "... |theta| above this stops at once"},
+};
+
+/// The supervisor's thresholds that must be ordered (docs/SUPERVISOR.md): each warning before its
+/// pushback, the low-voltage limits below the high ones. {lower key, upper key, why}.
+struct Ordered {
+  const char* lo;
+  const char* hi;
+  double Sup::*lo_field;
+  double Sup::*hi_field;
+  const char* why;
+};
+constexpr const char* kWarnFirst = " (a warning comes before its pushback)";
+constexpr Ordered kSupervisorOrder[] = {
+    {"warn_duty", "pushback_duty", &Sup::warn_duty, &Sup::pushback_duty, kWarnFirst},
+    {"warn_speed_kmh", "speed_kmh", &Sup::warn_speed_kmh, &Sup::speed_kmh, kWarnFirst},
+    {"warn_hv_cell_v", "hv_cell_v", &Sup::warn_hv_cell_v, &Sup::hv_cell_v, kWarnFirst},
+    {"lv_cell_v", "warn_lv_cell_v", &Sup::lv_cell_v, &Sup::warn_lv_cell_v, kWarnFirst},
+    {"warn_lv_cell_v", "warn_hv_cell_v", &Sup::warn_lv_cell_v, &Sup::warn_hv_cell_v,
+     " (the low-voltage limits lie below the high ones)"},
+    {"warn_temp_motor_c", "temp_motor_c", &Sup::warn_temp_motor_c, &Sup::temp_motor_c, kWarnFirst},
 };
 
 /// Reads TOML nodes into the structs; every error names the source, the line and the key.
@@ -275,10 +329,12 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
   } else if (section == "expect") {
     s.expect.given = true;
     if (key == "outcome")
-      s.expect.outcome = r.choice<Outcome>(
-          n, "expect.outcome",
-          {{"recovered", Outcome::recovered}, {"safe_stop", Outcome::safe_stop}, {"fell", Outcome::fell}},
-          "an outcome");
+      s.expect.outcome = r.choice<Outcome>(n, "expect.outcome",
+                                           {{"recovered", Outcome::recovered},
+                                            {"controlled_stop", Outcome::controlled_stop},
+                                            {"safe_stop", Outcome::safe_stop},
+                                            {"fell", Outcome::fell}},
+                                           "an outcome");
     else if (key == "fault")
       s.expect.fault = r.string(n, "expect.fault");
     else if (key == "detect_within_s")
@@ -335,6 +391,11 @@ void read_section(const Reader& r, Scenario& s, const std::string& section, cons
       s.environment.wind_profile = r.profile(n, "environment.wind_profile", "t", 0, 1e5, "s", -40, 40, "m/s");
     else if (!r.field<EnvironmentParams>(environment_fields(), s.environment, section, key, n))
       r.unknown(n, section, key);
+  } else if (section == "thermal") {
+    if (key == "enabled")
+      s.thermal.enabled = r.boolean(n, "thermal.enabled");
+    else if (!r.field<ThermalParams>(thermal_fields(), s.thermal, section, key, n))
+      r.unknown(n, section, key);
   } else if (section == "battery") {
     if (key == "enabled") {
       s.battery.enabled = r.boolean(n, "battery.enabled");
@@ -381,13 +442,15 @@ Event read_event(const Reader& r, const toml::table& t, std::size_t index) {
   const toml::node* type = t.get("type");
   if (!type)
     r.fail(t, where + ".type",
-           "missing: force_pulse, parameter_fault, sensor_fault, rider_mass, rider_off or current_limit");
+           "missing: force_pulse, parameter_fault, sensor_fault, rider_mass, rider_off, footpad_half or "
+           "current_limit");
   ev.type = r.choice<EventType>(*type, where + ".type",
                                 {{"force_pulse", EventType::force_pulse},
                                  {"parameter_fault", EventType::parameter_fault},
                                  {"sensor_fault", EventType::sensor_fault},
                                  {"rider_mass", EventType::rider_mass},
                                  {"rider_off", EventType::rider_off},
+                                 {"footpad_half", EventType::footpad_half},
                                  {"current_limit", EventType::current_limit}},
                                 "an event type");
   for (const auto& [k, node] : t) {
@@ -444,9 +507,9 @@ void read_document(const Reader& r, Scenario& s, const toml::table& doc) {
       }
       continue;
     }
-    static const char* const kSections[] = {"scenario", "initial",    "target", "outer",       "vehicle",
-                                            "drive",    "rider",      "road",   "environment", "battery",
-                                            "sensors",  "controller", "pid",    "supervisor",  "expect"};
+    static const char* const kSections[] = {
+        "scenario",    "initial", "target",  "outer",   "vehicle",    "drive", "rider",      "road",
+        "environment", "battery", "thermal", "sensors", "controller", "pid",   "supervisor", "expect"};
     if (std::find_if(std::begin(kSections), std::end(kSections),
                      [&](const char* known) { return section == known; }) == std::end(kSections))
       r.fail_at(static_cast<int>(k.source().begin.line), section, kUnknownSection);
@@ -469,6 +532,12 @@ toml::table parse_toml(const std::string& text, const std::string& source, bool 
   }
 }
 
+/// What follows from the rest: the per-cell limits count the pack's cells unless the file says
+/// otherwise.
+void derive(Scenario& s) {
+  if (!s.line_of("supervisor.cells")) s.supervisor.cells = s.battery.cells;
+}
+
 } // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
@@ -477,6 +546,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   s.name = std::filesystem::path(source).stem().string();
   const Reader r(source);
   read_document(r, s, parse_toml(text, source));
+  derive(s);
   validate(s);
   return s;
 }
@@ -558,6 +628,7 @@ void apply_override(Scenario& s, const std::string& assignment) {
   } catch (const io::InputError& e) {
     throw SettingError(where, 0, e.message()); // every error of the key and its value names `where`
   }
+  derive(s);
   validate(s);
 }
 
@@ -619,6 +690,7 @@ void check_amlfc(const Scenario& s) {
 const char* to_string(Outcome o) {
   switch (o) {
   case Outcome::recovered: return "recovered";
+  case Outcome::controlled_stop: return "controlled_stop";
   case Outcome::safe_stop: return "safe_stop";
   case Outcome::fell: return "fell";
   }
@@ -648,6 +720,20 @@ void validate(const Scenario& s) {
                          "'supervisor.pitch_limit_deg': " + number(s.supervisor.pitch_limit_deg) +
                              " must be above supervisor.engage_pitch_deg " +
                              number(s.supervisor.engage_pitch_deg));
+  for (const Ordered& o : kSupervisorOrder) {
+    if (s.supervisor.*o.lo_field < s.supervisor.*o.hi_field) continue;
+    // Name the key the file set (the later one if it set both): that is the one to change.
+    const std::string lo = std::string("supervisor.") + o.lo, hi = std::string("supervisor.") + o.hi;
+    const bool lo_later = s.line_of(lo) >= s.line_of(hi);
+    const std::string key = lo_later ? lo : hi;
+    throw io::InputError(s.source, s.line_of(key),
+                         "'" + key + "': " + number(s.supervisor.*(lo_later ? o.lo_field : o.hi_field)) +
+                             " must be " + (lo_later ? "below " : "above ") + (lo_later ? hi : lo) + " " +
+                             number(s.supervisor.*(lo_later ? o.hi_field : o.lo_field)) + o.why);
+  }
+  if (s.supervisor.cells != std::round(s.supervisor.cells))
+    throw io::InputError(s.source, s.line_of("supervisor.cells"),
+                         "'supervisor.cells': expected a whole number of cells in series");
   if (!core::valid_params(s.supervisor))
     throw io::InputError(s.source, 0, "supervisor: the parameters are inconsistent");
   for (const auto& e : s.events)
@@ -680,6 +766,8 @@ void apply_preset(Scenario& s, VehiclePreset preset) {
     s.road.crr = 0.012;
     s.battery = BatteryParams{};
     s.battery.enabled = true;
+    s.thermal = ThermalParams{};
+    s.thermal.enabled = true;
     s.outer.enabled = false; // single-wheel firmware has no position loop: the rider sets the speed
   } else {
     s.wip = WipParams{};
@@ -688,6 +776,7 @@ void apply_preset(Scenario& s, VehiclePreset preset) {
     s.road.cda_m2 = 0;
     s.road.crr = 0;
     s.battery.enabled = false;
+    s.thermal.enabled = false;
     s.outer.enabled = true;
   }
 }

@@ -18,6 +18,7 @@
 #include "model/rider_lean.hpp"
 #include "model/road.hpp"
 #include "model/sensors.hpp"
+#include "model/thermal.hpp"
 
 namespace amlfc::sim {
 
@@ -69,7 +70,15 @@ enum class VehiclePreset { paper, euc };
 struct Scenario;
 void apply_preset(Scenario& s, VehiclePreset preset);
 
-enum class EventType { force_pulse, parameter_fault, sensor_fault, rider_mass, rider_off, current_limit };
+enum class EventType {
+  force_pulse,
+  parameter_fault,
+  sensor_fault,
+  rider_mass,
+  rider_off,
+  current_limit,
+  footpad_half, // one half of the footpad opens (for duration_s, 0: to the end); the rider stays
+};
 enum class SensorId { inclinometer, gyro };
 enum class SensorFault { stuck, dropout, nan, offset };
 
@@ -91,7 +100,10 @@ struct Event {
 enum class VehicleModel { wip, cartpole };
 
 /// What a fault-injection scenario expects ([expect], scenarios/faults/): checked by `amlfc faults`.
-enum class Outcome { recovered, safe_stop, fell };
+/// recovered: upright and RUNNING at the end (ridden through); controlled_stop: a degraded mode
+/// brought the vehicle below the stop speed and then took the motor away; safe_stop: the supervisor
+/// took the motor away otherwise (not for the pitch limit); fell: docs/SUPERVISOR.md.
+enum class Outcome { recovered, controlled_stop, safe_stop, fell };
 struct Expectation {
   bool given = false;                   // the file has an [expect] section
   Outcome outcome = Outcome::recovered; // how the run must end
@@ -119,6 +131,7 @@ struct Scenario {
   RoadParams road;               // [road]
   EnvironmentParams environment; // [environment]
   BatteryParams battery;         // [battery]
+  ThermalParams thermal;         // [thermal]: the motor winding's temperature
   core::AmlfcParams<double> amlfc = core::default_amlfc_params<double>(); // [controller]
   core::PidParams<double> pid;                                            // [pid]: the paper's gains
   core::SupervisorParams<double> supervisor;                              // [supervisor] (docs/SUPERVISOR.md)

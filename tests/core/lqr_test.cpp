@@ -19,7 +19,6 @@
 namespace amlfc::core {
 namespace {
 
-
 // --- LQG -------------------------------------------------------------------------------------
 
 constexpr std::size_t kN = kLqgStates, kM = kLqgMeasurements;

@@ -252,8 +252,10 @@ inline SupervisorOutput<T> step(const SupervisorParams<T>& p, SupervisorState<T>
   // A degraded mode ends at a standstill, or when the dead reckoning has run too long.
   if (f == Fault::none && s.mode != Mode::normal) {
     s.mode_s += dt;
-    const bool stopped_now =
-        d::held(d::magnitude(in.speed_kmh) < p.stop_done_kmh, s.stop_s, p.stop_hold_s, dt);
+    // The speed low-passed over stop_hold_s: a vehicle rocking about a standstill has stopped.
+    s.stop_kmh =
+        s.mode_s <= dt ? in.speed_kmh : s.stop_kmh + dt / (p.stop_hold_s + dt) * (in.speed_kmh - s.stop_kmh);
+    const bool stopped_now = d::held(d::magnitude(s.stop_kmh) < p.stop_done_kmh, s.stop_s, p.stop_hold_s, dt);
     if (stopped_now)
       f = s.mode_fault;
     else if (s.mode == Mode::tilt_lost && s.mode_s > p.dead_reckon_s)

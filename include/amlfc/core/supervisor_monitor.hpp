@@ -51,6 +51,7 @@ template <typename T> struct SupervisorState {
   T offset_deg = T(0);            // [deg] pushback offset
   T mode_s = T(0);                // [s] time in the degraded mode
   T stop_s = T(0), half_s = T(0); // [s] how long the stop speed / half a footpad has held
+  T stop_kmh = T(0);              // [km/h] the speed low-passed over stop_hold_s (degraded modes)
   bool lv_on = false;             // the low-voltage pushback holds (until lv_cell_v + lv_release_v)
   T lv_cell_v = T(0);             // [V] the filtered voltage per cell (seeded by the first reading)
   bool lv_seeded = false;
@@ -170,14 +171,17 @@ inline Checks monitor(const SupervisorParams<T>& p, SupervisorState<T>& s, const
   T r = in.theta_deg - predicted;
   if ((tilt_high && r < T(0)) || (tilt_low && r > T(0))) r = T(0);
   c.disagree_now = !c.range_now && magnitude(r) > p.disagree_deg;
-  s.estimate_deg = predicted + (c.disagree_now && at_speed ? T(0) : dt / (p.comp_tau_s + dt) * r);
+  // At speed an exactly repeated inclinometer reading is not corrected toward either: it carries
+  // nothing new, and if the sensor froze it would pull the estimate along for the stuck check's hold.
+  const bool hold = at_speed && (c.disagree_now || tilt_same);
+  s.estimate_deg = predicted + (hold ? T(0) : dt / (p.comp_tau_s + dt) * r);
   tel.estimate_deg = s.estimate_deg;
   if (c.range_now) return c;
   tel.residual_deg = r;
   c.disagree_held = held(c.disagree_now, s.disagree_s, p.disagree_hold_s, dt);
   // A gyro bias b leaves the steady residual -b (tau + dt): low-passed, that is the bias estimate
   // the dead reckoning subtracts if the inclinometer is lost.
-  if (!c.disagree_now && !c.tilt_rail) {
+  if (!c.disagree_now && !c.tilt_rail && !hold) {
     const T b = -r / (p.comp_tau_s + dt);
     s.bias_dps += dt / (p.bias_tau_s + dt) * (b - s.bias_dps);
     tel.bias_dps = s.bias_dps;
@@ -198,11 +202,12 @@ inline void track(const SupervisorParams<T>& p, SupervisorState<T>& s, T theta_d
     s.track_dps = T(0);
     return;
   }
-  const T tau = p.rate_track_s;
+  // Both poles at z = q = exp(-dt / tau): alpha = 1 - q^2, beta = (1 - q)^2 (stable for any tau).
+  const T q = std::exp(-dt / p.rate_track_s);
   const T predicted = s.track_deg + s.track_dps * dt;
   const T r = theta_deg - predicted;
-  s.track_deg = predicted + T(2) * dt / tau * r;
-  s.track_dps = s.track_dps + dt / (tau * tau) * r;
+  s.track_deg = predicted + (T(1) - q * q) * r;
+  s.track_dps = s.track_dps + (T(1) - q) * (T(1) - q) / dt * r;
 }
 
 } // namespace supervisor_detail
@@ -218,14 +223,23 @@ template <typename T>
 inline Sensed<T> sense(const SupervisorParams<T>& p, SupervisorState<T>& s, const SupervisorInput<T>& in) {
   namespace d = supervisor_detail;
   const T dt = d::timer_dt(p, in);
-  d::track(p, s, in.theta_deg, dt);
+  if (!(p.adc_max_code > 0 && (in.tilt_counts == 0 || in.tilt_counts >= p.adc_max_code)))
+    d::track(p, s, in.theta_deg, dt); // a rail reading is no angle to follow
   const bool running = s.state == SafetyState::running;
   const bool at_speed = running && s.mode == Mode::normal && d::moving(p, in);
-  const bool tilt_ok = std::isfinite(in.theta_deg), gyro_ok = std::isfinite(in.rate_dps);
+  // A reading that is not finite, or at its converter's rail, is not used at speed even before
+  // the checks' hold times have judged it: the other sensor's stand-in takes its place at once.
+  const bool rails = p.adc_max_code > 0;
+  auto usable = [&](T x, std::uint16_t k) {
+    return std::isfinite(x) && !(rails && (k == 0 || k >= p.adc_max_code));
+  };
+  const bool tilt_ok = usable(in.theta_deg, in.tilt_counts), gyro_ok = usable(in.rate_dps, in.gyro_counts);
   Mode m = s.mode;
   if (at_speed && tilt_ok != gyro_ok) m = tilt_ok ? Mode::gyro_lost : Mode::tilt_lost;
+  // The complementary estimate leads the angle by b tau with a gyro bias b: that comes off too.
   if (gyro_ok)
-    s.dr_deg = (s.mode == Mode::tilt_lost ? s.dr_deg : s.estimate_deg) + (in.rate_dps - s.bias_dps) * dt;
+    s.dr_deg = (s.mode == Mode::tilt_lost ? s.dr_deg : s.estimate_deg - s.bias_dps * p.comp_tau_s) +
+               (in.rate_dps - s.bias_dps) * dt;
   Sensed<T> out{in.theta_deg, in.rate_dps};
   if (running && m == Mode::gyro_lost) out.rate_dps = s.track_dps;
   if (running && m == Mode::tilt_lost) out.theta_deg = s.dr_deg;

@@ -177,7 +177,7 @@ template <typename T> struct SupervisorParams {
   T stop_rate_dps = T(3);           // [deg/s] (0, 100]
   T stop_done_kmh = T(1);           // [km/h] a stop is done below this, held stop_hold_s; (0, 10]
   T stop_hold_s = T(0.5);           // [s] [0, 5]
-  T rate_track_s = T(0.04);         // [s] gyro lost: time constant of the rate tracker; [0.01, 1]
+  T rate_track_s = T(0.003);        // [s] gyro lost: time constant of the rate tracker; [0.001, 1]
   T bias_tau_s = T(5);              // [s] time constant of the gyro bias estimate; [0.1, 1000]
   T dead_reckon_s = T(20);          // [s] inclinometer lost: longest ride on the integrated gyro; (0, 120]
   T half_pad_kmh = T(5);            // [km/h] half the footpad off is a rider absent only below this; [0, 50]
@@ -213,7 +213,7 @@ template <typename T> inline bool valid_params(const SupervisorParams<T>& p) {
          angle(p.temp_deg) && rate(p.temp_rate_dps) && in(p.walk_kmh, T(0), T(50)) &&
          in_open_low(p.stop_deg, T(0), T(15)) && in_open_low(p.stop_gain_deg_per_kmh, T(0), T(10)) &&
          rate(p.stop_rate_dps) && in_open_low(p.stop_done_kmh, T(0), T(10)) &&
-         in(p.stop_hold_s, T(0), T(5)) && in(p.rate_track_s, T(0.01), T(1)) &&
+         in(p.stop_hold_s, T(0), T(5)) && in(p.rate_track_s, T(0.001), T(1)) &&
          in(p.bias_tau_s, T(0.1), T(1000)) && in_open_low(p.dead_reckon_s, T(0), T(120)) &&
          in(p.half_pad_kmh, T(0), T(50)) && in(p.half_pad_hold_s, T(0), T(5)) &&
          in(p.quickstop_kmh, T(0), T(10)) && in_open_low(p.quickstop_deg, T(0), T(90));

@@ -87,14 +87,15 @@ TEST(LinkClient, FloatTwinOfEveryControllerStaysCloseToTheHostDoubleRun) {
 
 TEST(LinkClient, EveryFaultScenarioEndsAsExpectedWithTheSupervisorOnTheTarget) {
   // The target's code in float, its supervisor included, against the host's own double run of
-  // the same nine faults: the same outcome and reason, detected within a control period or two.
+  // the same faults (at speed and standing): the same outcome and reason, detected within a
+  // control period or two.
   PilOptions o;
   o.link.reply_timeout_s = 0.001;
   const auto target = sim::run_faults(
       sim::list_faults(), sim::ControllerKind::amlfc,
       [&](const sim::Scenario& s, const sim::ControllerChoice& k) { return run_on_target(s, k.kind, o, false); });
   const auto host = sim::run_faults(sim::list_faults(), sim::ControllerKind::amlfc);
-  ASSERT_EQ(target.size(), 9u);
+  ASSERT_GE(target.size(), 21u);
   ASSERT_EQ(host.size(), target.size());
   for (std::size_t i = 0; i < target.size(); ++i) {
     const auto& t = target[i];

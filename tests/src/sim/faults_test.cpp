@@ -16,10 +16,17 @@ TEST(Faults, EveryBuiltInFaultEndsAsItsFileExpects) {
   const auto rows = run_faults(names, ControllerKind::amlfc);
   for (const auto& r : rows) {
     EXPECT_TRUE(r.expect.given) << r.name << " has no [expect] section";
-    EXPECT_TRUE(r.as_expected) << r.name << ": " << to_string(r.outcome) << ", " << core::to_string(r.metrics.fault)
-                               << " after " << r.detect_ms << " ms; expected " << to_string(r.expect.outcome)
-                               << ", " << r.expect.fault;
-    if (r.expect.fault != "none") {
+    EXPECT_TRUE(r.as_expected) << r.name << ": " << to_string(r.outcome) << ", "
+                               << core::to_string(r.metrics.fault) << " after " << r.detect_ms
+                               << " ms; expected " << to_string(r.expect.outcome) << ", " << r.expect.fault;
+    if (r.expect.fault != "none" && r.outcome == Outcome::controlled_stop) {
+      // At speed: detected in time, then a stop below the stop speed, upright until the motor goes off.
+      EXPECT_TRUE(r.detected) << r.name;
+      EXPECT_LE(r.detect_ms, 1e3 * r.expect.detect_within_s + 1e-6) << r.name;
+      EXPECT_NE(r.metrics.mode, core::Mode::normal) << r.name;
+      EXPECT_LT(r.metrics.motor_off_speed_kmh, 5.0) << r.name;
+      EXPECT_GT(r.metrics.stop_distance_m, 0.0) << r.name;
+    } else if (r.expect.fault != "none") {
       // A detected fault takes the motor away at once, and no later than the file allows.
       EXPECT_TRUE(r.detected) << r.name;
       EXPECT_LE(r.motor_zeroed_ms, 1e3 * r.expect.detect_within_s + 1e-6) << r.name;
@@ -40,7 +47,16 @@ TEST(Faults, OutcomeSaysWhoStoppedTheMotor) {
   m.fault = core::Fault::pitch_limit;
   EXPECT_EQ(outcome_of(m), Outcome::fell); // the pitch limit cut a motor that had lost the vehicle
   m.fault = core::Fault::sensor_stuck;
-  EXPECT_EQ(outcome_of(m), Outcome::safe_stop);
+  m.motor_off_speed_kmh = 2;
+  EXPECT_EQ(outcome_of(m, 5), Outcome::safe_stop);
+  m.motor_off_speed_kmh = 25; // the motor cut at speed throws the rider
+  EXPECT_EQ(outcome_of(m, 5), Outcome::fell);
+  m.mode = core::Mode::tilt_lost; // a degraded mode stopped the vehicle, then released the motor
+  m.mode_fault = core::Fault::sensor_stuck;
+  m.motor_off_speed_kmh = 0.5;
+  EXPECT_EQ(outcome_of(m, 5), Outcome::controlled_stop);
+  m.fault = core::Fault::both_sensors_lost; // ended by another fault: not the stop
+  EXPECT_EQ(outcome_of(m, 5), Outcome::safe_stop);
 }
 
 TEST(Faults, AWrongExpectationIsReportedAndTheJsonHasEveryColumn) {
