@@ -31,14 +31,17 @@ Battery::Battery(const BatteryParams& p) : p_(p), soc_(p.soc_initial) {
     if (!(v >= f.lo && v <= f.hi))
       throw std::invalid_argument(std::string("battery.") + f.key + " out of range");
   }
+  ocv_now_v_ = p_.cells * cell_ocv_v(soc_);
+  capacity_as_ = 3600 * capacity_ah();
 }
 
 void Battery::reset() {
   soc_ = p_.soc_initial;
   energy_wh_ = 0;
+  ocv_now_v_ = p_.cells * cell_ocv_v(soc_);
 }
 
-double Battery::ocv_v() const { return p_.cells * cell_ocv_v(soc_); }
+double Battery::ocv_v() const { return ocv_now_v_; }
 
 BatteryPoint Battery::at(double power_w) const {
   const double e_v = ocv_v();
@@ -59,7 +62,9 @@ BatteryPoint Battery::at(double power_w) const {
 BatteryPoint Battery::step(double dt_s, double power_w) {
   const BatteryPoint pt = at(power_w);
   energy_wh_ += ocv_v() * pt.current_a * dt_s / 3600;
-  soc_ = std::clamp(soc_ - pt.current_a * dt_s / (3600 * capacity_ah()), 0.0, 1.0);
+  const double soc = std::clamp(soc_ - pt.current_a * dt_s / capacity_as_, 0.0, 1.0);
+  if (soc != soc_) ocv_now_v_ = p_.cells * cell_ocv_v(soc);
+  soc_ = soc;
   return pt;
 }
 

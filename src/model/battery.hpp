@@ -64,6 +64,10 @@ private:
   BatteryParams p_;
   double soc_;
   double energy_wh_ = 0;
+  // S OCV(soc_) and 3600 capacity_ah(), made when soc_ or the parameters change: at() and step()
+  // read them several times per plant step.
+  double ocv_now_v_ = 0;
+  double capacity_as_ = 0;
 };
 
 } // namespace amlfc::sim

@@ -121,12 +121,10 @@ struct MassMatrix {
 };
 
 /// `cos_theta` is passed in: the caller has it from the sin/cos pair it needs anyway.
-MassMatrix wip_mass_matrix(double cos_theta, const Pendulum& pen, const WipParams& p) {
-  const double r = p.wheel_radius_m;
-  const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2; // J_r = n^2 J_m
-  const double a = p.wheel_mass_kg + pen.mass_kg + (p.wheel_inertia_kgm2 + jr) / (r * r);
-  const double b = pen.mass_kg * pen.com_m * cos_theta - jr / r;
-  const double c = pen.inertia_kgm2 + pen.mass_kg * pen.com_m * pen.com_m + jr;
+MassMatrix wip_mass_matrix(double cos_theta, const WipConstants& k) {
+  const double a = k.mass_a;
+  const double b = k.ml * cos_theta - k.jr_r;
+  const double c = k.mass_c;
   return {a, b, c, a * c - b * b}; // Delta = a c - b^2
 }
 
@@ -139,9 +137,23 @@ PlantState solve(const PlantState& x, const MassMatrix& mm, double r1, double r2
 
 } // namespace
 
-PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, PlantAux* aux) {
+WipConstants wip_constants(const WipParams& p) {
   const Pendulum pen = combined_pendulum(p);
-  const double ml = pen.mass_kg * pen.com_m;
+  const double r = p.wheel_radius_m;
+  const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2; // J_r = n^2 J_m
+  return {pen, pen.mass_kg * pen.com_m, jr / r,
+          p.wheel_mass_kg + pen.mass_kg + (p.wheel_inertia_kgm2 + jr) / (r * r),
+          pen.inertia_kgm2 + pen.mass_kg * pen.com_m * pen.com_m + jr};
+}
+
+PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, PlantAux* aux) {
+  return wip_derivative(x, u, p, wip_constants(p), aux);
+}
+
+PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, const WipConstants& k,
+                          PlantAux* aux) {
+  const Pendulum& pen = k.pen;
+  const double ml = k.ml;
   const double r = p.wheel_radius_m;
   const double s = std::sin(x.theta_rad);
   const double c = std::cos(x.theta_rad);
@@ -175,7 +187,7 @@ PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipPar
     r1 = tau / r + ml * x.omega_rps * x.omega_rps * s - p.rolling_friction_n_s_per_m * x.v_mps + f;
     // R2 = m g l sin(theta) - tau + F_ext l cos(theta)
     r2 = ml * p.gravity_mps2 * s - tau + f * pen.com_m * c;
-    mm = wip_mass_matrix(c, pen, p);
+    mm = wip_mass_matrix(c, k);
   } else {
     // On a road inclined by alpha, with psi from the vertical (docs/RIDING.md): the pendulum's COM
     // sits at l (sin psi, cos psi) from an axle moving along (cos alpha, sin alpha), so the coupling
@@ -183,15 +195,18 @@ PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipPar
     // still m g l sin(psi) on the pendulum. Drag acts along the road at the rider's COM (arm
     // l_r cos(psi + alpha) about the axle), rolling resistance and the sway force along the road.
     const double m_tot = p.wheel_mass_kg + pen.mass_kg;
-    const double sa = std::sin(x.theta_rad + u.road.grade_rad);
-    const double ca = std::cos(x.theta_rad + u.road.grade_rad);
+    // On a level road psi + alpha is psi (but for -0, whose sine is -0), so its sine and cosine
+    // are s and c: one sin/cos pair per evaluation instead of two.
+    const bool level = u.road.grade_rad == 0 && x.theta_rad != 0;
+    const double sa = level ? s : std::sin(x.theta_rad + u.road.grade_rad);
+    const double ca = level ? c : std::cos(x.theta_rad + u.road.grade_rad);
     drag_n = drag_force_n(u.road, x.v_mps);
     rolling_n = rolling_force_n(u.road, x.v_mps, m_tot, p.gravity_mps2);
     grade_n = grade_force_n(u.road, m_tot, p.gravity_mps2);
     r1 = tau / r + ml * x.omega_rps * x.omega_rps * sa - p.rolling_friction_n_s_per_m * x.v_mps + f + drag_n +
          rolling_n + grade_n;
     r2 = ml * p.gravity_mps2 * s - tau + f * pen.com_m * ca + drag_n * p.rider_com_height_m * ca;
-    mm = wip_mass_matrix(ca, pen, p);
+    mm = wip_mass_matrix(ca, k);
   }
 
   // A force at the axle moves the wheel alone: R1 only (the pendulum feels it through the coupling).
@@ -227,7 +242,7 @@ double road_moment_nm(const PlantState& x, const RoadLoad& road, const WipParams
 
 LeanPlant lean_plant(const WipParams& p) {
   const Pendulum pen = combined_pendulum(p);
-  const MassMatrix mm = wip_mass_matrix(1, pen, p);
+  const MassMatrix mm = wip_mass_matrix(1, wip_constants(p));
   const double r = p.wheel_radius_m;
   const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2;
   return {pen.mass_kg * pen.com_m, r * mm.a - jr / r, p.gravity_mps2};
@@ -333,7 +348,7 @@ Linear linear_wip(const WipParams& p, double k_d, double k_w) {
   //   theta'' = (a m g l theta - (a + b/r) tau + b b_y v) / Delta
   //   y''     = (-b m g l theta + (c/r + b) tau - c b_y v) / Delta
   const Pendulum pen = combined_pendulum(p);
-  const MassMatrix mm = wip_mass_matrix(1, pen, p); // upright: cos 0 = 1
+  const MassMatrix mm = wip_mass_matrix(1, wip_constants(p)); // upright: cos 0 = 1
   const double r = p.wheel_radius_m;
   const double mgl = pen.mass_kg * p.gravity_mps2 * pen.com_m;
   const double by = p.rolling_friction_n_s_per_m;

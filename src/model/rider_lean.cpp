@@ -2,6 +2,7 @@
 #include "model/rider_lean.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -13,13 +14,45 @@ constexpr double kDegToRad = std::numbers::pi / 180;
 constexpr double kKmhToMps = 1 / 3.6;
 } // namespace
 
+namespace {
+/// steady_lean_rad() given atan2(a, g) and hypot(g, a).
+double steady_lean_from(const LeanPlant& plant, double a, double road_moment_nm, double atan_rad,
+                        double hypot_mps2) {
+  // m l (g sin psi - a cos psi) = m l sqrt(g^2 + a^2) sin(psi - atan(a/g)).
+  const double rhs = a * plant.inertia_kgm - road_moment_nm;
+  const double arg = std::clamp(rhs / (plant.ml_kgm * hypot_mps2), -1.0, 1.0);
+  return atan_rad + std::asin(arg);
+}
+} // namespace
+
 double steady_lean_rad(const LeanPlant& plant, double accel_mps2, double road_moment_nm) {
   const double g = plant.gravity_mps2;
   const double a = accel_mps2;
-  // m l (g sin psi - a cos psi) = m l sqrt(g^2 + a^2) sin(psi - atan(a/g)).
-  const double rhs = a * plant.inertia_kgm - road_moment_nm;
-  const double arg = std::clamp(rhs / (plant.ml_kgm * std::hypot(g, a)), -1.0, 1.0);
-  return std::atan2(a, g) + std::asin(arg);
+  return steady_lean_from(plant, a, road_moment_nm, std::atan2(a, g), std::hypot(g, a));
+}
+
+double RiderLean::steady_lean(double accel_mps2, double road_moment_nm) {
+  // Keyed on the bits of a_d: -0 and +0 have different atan2.
+  const auto bits = std::bit_cast<std::uint64_t>(accel_mps2);
+  if (!lean_cached_ || bits != lean_a_bits_) {
+    lean_cached_ = true;
+    lean_a_bits_ = bits;
+    lean_atan_rad_ = std::atan2(accel_mps2, plant_.gravity_mps2);
+    lean_hypot_mps2_ = std::hypot(plant_.gravity_mps2, accel_mps2);
+  }
+  return steady_lean_from(plant_, accel_mps2, road_moment_nm, lean_atan_rad_, lean_hypot_mps2_);
+}
+
+void RiderLean::delay_push(double t_s, double psi_rad) {
+  if (delay_size_ == delay_.size()) {
+    // Full: unroll the ring into one twice as long, oldest first.
+    std::vector<std::pair<double, double>> grown(std::max<std::size_t>(16, 2 * delay_.size()));
+    for (std::size_t k = 0; k < delay_size_; ++k) grown[k] = delay_[(delay_head_ + k) % delay_.size()];
+    delay_ = std::move(grown);
+    delay_head_ = 0;
+  }
+  delay_[(delay_head_ + delay_size_) % delay_.size()] = {t_s, psi_rad};
+  ++delay_size_;
 }
 
 RiderLean::RiderLean(const RiderLeanParams& p, const LeanPlant& plant) : p_(p), plant_(plant) { reset(); }
@@ -29,7 +62,8 @@ void RiderLean::reset(double lean_rad) {
   lean_rad_ = lean_rad;
   delayed_rad_ = lean_rad;
   cap_mps_ = std::numeric_limits<double>::infinity();
-  delay_.clear();
+  delay_head_ = 0;
+  delay_size_ = 0;
 }
 
 Lean RiderLean::step(double dt_s, const RiderSense& sense) {
@@ -46,20 +80,25 @@ Lean RiderLean::step(double dt_s, const RiderSense& sense) {
   const double v_target = std::copysign(std::min(std::abs(profile_mps), cap_mps_), profile_mps);
   out.v_target_mps = v_target;
   const double a_d = std::clamp(p_.k_v_per_s * (v_target - sense.v_mps), -p_.brake_mps2, p_.accel_mps2);
-  out.lean_cmd_rad = steady_lean_rad(plant_, a_d, sense.road_moment_nm);
+  out.lean_cmd_rad = steady_lean(a_d, sense.road_moment_nm);
 
   // Reaction time: the lean wanted at t - reaction_s is the one acted on at t.
-  delay_.emplace_back(t_s_, out.lean_cmd_rad);
+  delay_push(t_s_, out.lean_cmd_rad);
   const double due_s = t_s_ - p_.reaction_s + 1e-9 * dt_s; // a hair of slack for rounding in t
-  while (!delay_.empty() && delay_.front().first <= due_s) {
-    delayed_rad_ = delay_.front().second;
-    delay_.pop_front();
+  while (delay_size_ > 0 && delay_[delay_head_].first <= due_s) {
+    delayed_rad_ = delay_[delay_head_].second;
+    delay_head_ = (delay_head_ + 1) % delay_.size();
+    --delay_size_;
   }
   const double bound = p_.lean_max_deg * kDegToRad;
   const double wanted = std::clamp(delayed_rad_, -bound, bound);
   // First-order approach (exact over the step), then the rate limit.
-  const double approach =
-      p_.lean_tau_s > 0 ? (wanted - lean_rad_) * -std::expm1(-dt_s / p_.lean_tau_s) : wanted - lean_rad_;
+  if (p_.lean_tau_s > 0 && (!lag_cached_ || std::bit_cast<std::uint64_t>(dt_s) != lag_dt_bits_)) {
+    lag_cached_ = true;
+    lag_dt_bits_ = std::bit_cast<std::uint64_t>(dt_s);
+    lag_factor_ = -std::expm1(-dt_s / p_.lean_tau_s);
+  }
+  const double approach = p_.lean_tau_s > 0 ? (wanted - lean_rad_) * lag_factor_ : wanted - lean_rad_;
   const double max_step = p_.lean_rate_max_dps * kDegToRad * dt_s;
   const double next = lean_rad_ + std::clamp(approach, -max_step, max_step);
   out.lean_rate_rps = (next - lean_rad_) / dt_s;

@@ -12,7 +12,7 @@
 
 #include <array>
 #include <cstddef>
-#include <deque>
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -106,8 +106,21 @@ private:
   double t_s_ = 0;
   double lean_rad_ = 0;
   double delayed_rad_ = 0;
-  double cap_mps_ = 0;                          // set by reset()
-  std::deque<std::pair<double, double>> delay_; // (time, psi_d) awaiting the reaction time
+  double cap_mps_ = 0; // set by reset()
+  // (time, psi_d) awaiting the reaction time: a ring of delay_size_ entries from delay_head_,
+  // grown by doubling (it holds about reaction_s / dt entries).
+  std::vector<std::pair<double, double>> delay_;
+  std::size_t delay_head_ = 0, delay_size_ = 0;
+  // What depends only on dt (the lag's factor) and on a_d (steady_lean_rad's atan2 and hypot), kept
+  // for the next step: the rider's dt never changes and a_d repeats while it is clamped.
+  std::uint64_t lag_dt_bits_ = 0;
+  double lag_factor_ = 0;
+  bool lag_cached_ = false;
+  std::uint64_t lean_a_bits_ = 0;
+  double lean_atan_rad_ = 0, lean_hypot_mps2_ = 0;
+  bool lean_cached_ = false;
+  double steady_lean(double accel_mps2, double road_moment_nm);
+  void delay_push(double t_s, double psi_rad);
 };
 
 } // namespace amlfc::sim

@@ -128,7 +128,7 @@ SensorParams checked(const SensorParams& p) {
 } // namespace
 
 Sensors::Sensors(const SensorParams& p)
-    : p_(checked(p)), dt_s_(1 / p.sample_hz),
+    : p_(checked(p)), dt_s_(1 / p.sample_hz), sqrt_dt_s_(std::sqrt(dt_s_)),
       averaging_(static_cast<std::size_t>(p.averaging)), tilt_adc_{-p.inclinometer_range_deg,
                                                                    p.inclinometer_range_deg,
                                                                    static_cast<std::uint8_t>(p.adc_bits)},
@@ -165,7 +165,7 @@ void Sensors::sample(double theta_rad, double omega_rps, double accel_mps2, Rand
     tilt_deg -= p_.inclinometer_accel_coupling * std::atan(accel_mps2 / kGravityMps2) * kDegPerRad;
 
   // Bias random walk: over dt its variance grows by drift^2 dt.
-  bias_walk_dps_ += p_.gyro_drift_dps_per_s * std::sqrt(dt_s_) * z_drift;
+  bias_walk_dps_ += p_.gyro_drift_dps_per_s * sqrt_dt_s_ * z_drift;
   const double rate_dps = omega_rps * kDegPerRad + gyro_bias_dps() + p_.gyro_noise_dps * z_gyro;
 
   tilt_filtered_deg_ = core::step(filter_, tilt_state_, tilt_deg);
@@ -176,12 +176,17 @@ RawReading Sensors::convert(Random& rng) const {
   // Algorithm 1: MAX197_CT() converts both channels, tilt (a = 0) then gyro (a = 1), AT times
   // about a microsecond apart, so every conversion sees the same filtered value and differs only
   // by the converter's own noise. A NaN input yields code 0 (see core::quantise).
-  std::array<std::uint16_t, kMaxAveraging> tilt{}, gyro{};
-  const double tilt_noise_deg = p_.adc_noise_lsb * core::lsb(tilt_adc_);
-  const double gyro_noise_dps = p_.adc_noise_lsb * core::lsb(gyro_adc_);
+  // Only the first AT entries are written and read: no clearing of the 2 x 512 bytes. The ranges
+  // and filtered values are copied to locals, so the compiler knows the draws cannot change them
+  // and takes quantise()'s range check out of the loop.
+  std::array<std::uint16_t, kMaxAveraging> tilt, gyro;
+  const core::AdcRange<double> tilt_adc = tilt_adc_, gyro_adc = gyro_adc_;
+  const double tilt_deg = tilt_filtered_deg_, rate_dps = rate_filtered_dps_;
+  const double tilt_noise_deg = p_.adc_noise_lsb * core::lsb(tilt_adc);
+  const double gyro_noise_dps = p_.adc_noise_lsb * core::lsb(gyro_adc);
   for (std::size_t k = 0; k < averaging_; ++k) {
-    tilt[k] = core::quantise(tilt_adc_, tilt_filtered_deg_ + tilt_noise_deg * rng.normal()).counts;
-    gyro[k] = core::quantise(gyro_adc_, rate_filtered_dps_ + gyro_noise_dps * rng.normal()).counts;
+    tilt[k] = core::quantise(tilt_adc, tilt_deg + tilt_noise_deg * rng.normal()).counts;
+    gyro[k] = core::quantise(gyro_adc, rate_dps + gyro_noise_dps * rng.normal()).counts;
   }
   return {core::average_counts(std::span(tilt.data(), averaging_)),
           core::average_counts(std::span(gyro.data(), averaging_))};

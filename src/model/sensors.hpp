@@ -91,6 +91,7 @@ public:
 private:
   SensorParams p_;
   double dt_s_;           // 1 / sample_hz
+  double sqrt_dt_s_;      // sqrt(dt_s_), the drift walk's scale per sample
   std::size_t averaging_; // AT
   core::AdcRange<double> tilt_adc_;
   core::AdcRange<double> gyro_adc_;

@@ -249,9 +249,14 @@ private:
     in_.wheel_force_n = wheel_force;
     if (record_ && !res_.samples.empty() && control_instant) res_.samples.back().force_n = force;
     if (riding_) ride_inputs();
+    // The parameters' share of the derivative is made once for the four stages, and only the last
+    // stage fills aux_: the same bits as four full evaluations.
+    const WipConstants wip_k = wip_constants(wip_);
+    int stage = 0;
     auto derivative = [&](const PlantState& st) {
-      return s_.model == VehicleModel::wip ? wip_derivative(st, in_, wip_, &aux_)
-                                           : cartpole_derivative(st, in_, s_.cartpole, wip_, &aux_);
+      PlantAux* aux = ++stage == 4 ? &aux_ : nullptr;
+      return s_.model == VehicleModel::wip ? wip_derivative(st, in_, wip_, wip_k, aux)
+                                           : cartpole_derivative(st, in_, s_.cartpole, wip_, aux);
     };
     // aux (current, limit, y'') comes from RK4's last stage, evaluated at t + dt: a fifth
     // evaluation at the new state would cost a fifth of the plant's time for a 1 ms refinement.
