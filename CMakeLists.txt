@@ -36,6 +36,11 @@ if(AMLFC_BUILD_PYTHON)
   find_package(pybind11 2.6 CONFIG QUIET)
   if(Python_FOUND AND pybind11_FOUND)
     set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    # Position-independent code by default lets another shared object replace any of our global
+    # functions, so GCC may not inline one into another (wip_derivative into RK4, the pendulum
+    # into the plant) and calls go through the PLT. Nothing here is meant to be replaced: the
+    # closed loop gets back the speed of a non-PIC build (docs/PERFORMANCE.md).
+    add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-semantic-interposition>)
   else()
     message(WARNING "pybind11 or Python headers not found: no Python module (make deps installs them)")
     set(AMLFC_BUILD_PYTHON OFF)

@@ -115,6 +115,25 @@ MotorOutput motor(double duty, double omega_rel_rps, const WipParams& p, double 
   return {i_a, tau_nm, i_free_a != i_a};
 }
 
+/// What wip_derivative() computes from the parameters alone (the combined pendulum and the
+/// constant entries of the mass matrix), by the same operations: made once for RK4's four stages.
+struct WipConstants {
+  Pendulum pen;
+  double ml;     // m l
+  double jr_r;   // J_r / r, J_r = n^2 J_m
+  double mass_a; // a = M_w + m + (J_w + J_r)/r^2
+  double mass_c; // c = I + m l^2 + J_r
+};
+
+WipConstants wip_constants(const WipParams& p) {
+  const Pendulum pen = combined_pendulum(p);
+  const double r = p.wheel_radius_m;
+  const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2; // J_r = n^2 J_m
+  return {pen, pen.mass_kg * pen.com_m, jr / r,
+          p.wheel_mass_kg + pen.mass_kg + (p.wheel_inertia_kgm2 + jr) / (r * r),
+          pen.inertia_kgm2 + pen.mass_kg * pen.com_m * pen.com_m + jr};
+}
+
 /// The symmetric mass matrix [a b; b c] of (y, theta) and its determinant.
 struct MassMatrix {
   double a, b, c, det;
@@ -135,23 +154,10 @@ PlantState solve(const PlantState& x, const MassMatrix& mm, double r1, double r2
   return {x.omega_rps, theta_dd, x.v_mps, y_dd};
 }
 
-} // namespace
-
-WipConstants wip_constants(const WipParams& p) {
-  const Pendulum pen = combined_pendulum(p);
-  const double r = p.wheel_radius_m;
-  const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2; // J_r = n^2 J_m
-  return {pen, pen.mass_kg * pen.com_m, jr / r,
-          p.wheel_mass_kg + pen.mass_kg + (p.wheel_inertia_kgm2 + jr) / (r * r),
-          pen.inertia_kgm2 + pen.mass_kg * pen.com_m * pen.com_m + jr};
-}
-
-PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, PlantAux* aux) {
-  return wip_derivative(x, u, p, wip_constants(p), aux);
-}
-
-PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, const WipConstants& k,
-                          PlantAux* aux) {
+/// wip_derivative() with k = wip_constants(p); inlined into each of rk4_wip()'s stages.
+[[gnu::always_inline]] inline PlantState derivative(const PlantState& x, const PlantInput& u,
+                                                    const WipParams& p, const WipConstants& k,
+                                                    PlantAux* aux) {
   const Pendulum& pen = k.pen;
   const double ml = k.ml;
   const double r = p.wheel_radius_m;
@@ -229,6 +235,19 @@ PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipPar
     aux->grade_n = grade_n;
   }
   return dx;
+}
+
+} // namespace
+
+PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, PlantAux* aux) {
+  return derivative(x, u, p, wip_constants(p), aux);
+}
+
+PlantState rk4_wip(const PlantState& x, const PlantInput& u, const WipParams& p, double dt, PlantAux* aux) {
+  const WipConstants k = wip_constants(p);
+  int stage = 0;
+  return rk4([&](const PlantState& s) { return derivative(s, u, p, k, ++stage == 4 ? aux : nullptr); }, x,
+             dt);
 }
 
 double road_moment_nm(const PlantState& x, const RoadLoad& road, const WipParams& p) {

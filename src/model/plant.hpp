@@ -92,26 +92,16 @@ struct PlantAux {
   double grade_n = 0;          // gravity along the road, +y
 };
 
-/// What wip_derivative() computes from the parameters alone (the combined pendulum and the
-/// constant entries of the mass matrix), by the same operations: made once per plant step instead of
-/// in each of RK4's four evaluations, the results are the same bits.
-struct WipConstants {
-  Pendulum pen;
-  double ml;     // m l
-  double jr_r;   // J_r / r, J_r = n^2 J_m
-  double mass_a; // a = M_w + m + (J_w + J_r)/r^2
-  double mass_c; // c = I + m l^2 + J_r
-};
-WipConstants wip_constants(const WipParams& p);
-
 /// dx/dt of the wheeled inverted pendulum (docs/SIMULATOR.md equations; the riding terms of
 /// u.lean_rate_rps, u.drive and u.road in docs/RIDING.md). With their defaults the arithmetic is the
 /// paper plant's, operation for operation.
 PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p,
                           PlantAux* aux = nullptr);
-/// The same with k = wip_constants(p) made beforehand (the closed loop's RK4 stages).
-PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, const WipConstants& k,
-                          PlantAux* aux = nullptr);
+/// rk4() of wip_derivative() over dt with the input held, `aux` (if given) from the last stage, as the
+/// closed loop steps: the four stages share what depends on the parameters alone and are compiled
+/// into one function. The same operations as rk4() of wip_derivative(), so the same bits.
+PlantState rk4_wip(const PlantState& x, const PlantInput& u, const WipParams& p, double dt,
+                   PlantAux* aux = nullptr);
 /// dx/dt of the cart-pole; pendulum from combined_pendulum(wip).
 PlantState cartpole_derivative(const PlantState& x, const PlantInput& u, const CartPoleParams& p,
                                const WipParams& wip, PlantAux* aux = nullptr);

@@ -249,18 +249,17 @@ private:
     in_.wheel_force_n = wheel_force;
     if (record_ && !res_.samples.empty() && control_instant) res_.samples.back().force_n = force;
     if (riding_) ride_inputs();
-    // The parameters' share of the derivative is made once for the four stages, and only the last
-    // stage fills aux_: the same bits as four full evaluations.
-    const WipConstants wip_k = wip_constants(wip_);
-    int stage = 0;
-    auto derivative = [&](const PlantState& st) {
-      PlantAux* aux = ++stage == 4 ? &aux_ : nullptr;
-      return s_.model == VehicleModel::wip ? wip_derivative(st, in_, wip_, wip_k, aux)
-                                           : cartpole_derivative(st, in_, s_.cartpole, wip_, aux);
-    };
     // aux (current, limit, y'') comes from RK4's last stage, evaluated at t + dt: a fifth
     // evaluation at the new state would cost a fifth of the plant's time for a 1 ms refinement.
-    x_ = rk4(derivative, x_, dt_);
+    // Only that stage fills it.
+    int stage = 0;
+    x_ = s_.model == VehicleModel::wip
+             ? rk4_wip(x_, in_, wip_, dt_, &aux_)
+             : rk4(
+                   [&](const PlantState& st) {
+                     return cartpole_derivative(st, in_, s_.cartpole, wip_, ++stage == 4 ? &aux_ : nullptr);
+                   },
+                   x_, dt_);
     if (aux_.current_limited || std::abs(duty_cmd_) >= 1) ++saturated_steps_;
     if (riding_) ride_account(t);
     const PlatformPitch pitch = platform_pitch(x_, lean_rad_, lean_rate_rps_);
