@@ -161,8 +161,17 @@ PlantState solve(const PlantState& x, const MassMatrix& mm, double r1, double r2
   const Pendulum& pen = k.pen;
   const double ml = k.ml;
   const double r = p.wheel_radius_m;
-  const double s = std::sin(x.theta_rad);
-  const double c = std::cos(x.theta_rad);
+  // sin and cos of psi + alpha are those of psi on a level road (but for psi = +-0, where psi + 0
+  // may change the zero's sign): then one sin/cos pair serves both, as on the paper's plant
+  // without a road. Otherwise ("graded") the road needs sin psi and the pair of psi + alpha. The
+  // pairs are asked for explicitly, so that GCC does not split them into separate sin and cos
+  // calls across the branches.
+  const bool graded = u.road.active() && !(u.road.grade_rad == 0 && x.theta_rad != 0);
+  double s = 0, c = 0;
+  if (graded)
+    s = std::sin(x.theta_rad);
+  else
+    __builtin_sincos(x.theta_rad, &s, &c);
 
   double omega_rel_rps = x.v_mps / r - x.omega_rps; // omega_rel = y'/r - theta'
   // The stator turns with the platform, at psi' - phi' (docs/RIDING.md): the lean adds phi'.
@@ -201,11 +210,8 @@ PlantState solve(const PlantState& x, const MassMatrix& mm, double r1, double r2
     // still m g l sin(psi) on the pendulum. Drag acts along the road at the rider's COM (arm
     // l_r cos(psi + alpha) about the axle), rolling resistance and the sway force along the road.
     const double m_tot = p.wheel_mass_kg + pen.mass_kg;
-    // On a level road psi + alpha is psi (but for -0, whose sine is -0), so its sine and cosine
-    // are s and c: one sin/cos pair per evaluation instead of two.
-    const bool level = u.road.grade_rad == 0 && x.theta_rad != 0;
-    const double sa = level ? s : std::sin(x.theta_rad + u.road.grade_rad);
-    const double ca = level ? c : std::cos(x.theta_rad + u.road.grade_rad);
+    double sa = s, ca = c;
+    if (graded) __builtin_sincos(x.theta_rad + u.road.grade_rad, &sa, &ca);
     drag_n = drag_force_n(u.road, x.v_mps);
     rolling_n = rolling_force_n(u.road, x.v_mps, m_tot, p.gravity_mps2);
     grade_n = grade_force_n(u.road, m_tot, p.gravity_mps2);
