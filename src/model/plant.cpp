@@ -115,18 +115,35 @@ MotorOutput motor(double duty, double omega_rel_rps, const WipParams& p, double 
   return {i_a, tau_nm, i_free_a != i_a};
 }
 
+/// What wip_derivative() computes from the parameters alone (the combined pendulum and the
+/// constant entries of the mass matrix), by the same operations: made once for RK4's four stages.
+struct WipConstants {
+  Pendulum pen;
+  double ml;     // m l
+  double jr_r;   // J_r / r, J_r = n^2 J_m
+  double mass_a; // a = M_w + m + (J_w + J_r)/r^2
+  double mass_c; // c = I + m l^2 + J_r
+};
+
+WipConstants wip_constants(const WipParams& p) {
+  const Pendulum pen = combined_pendulum(p);
+  const double r = p.wheel_radius_m;
+  const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2; // J_r = n^2 J_m
+  return {pen, pen.mass_kg * pen.com_m, jr / r,
+          p.wheel_mass_kg + pen.mass_kg + (p.wheel_inertia_kgm2 + jr) / (r * r),
+          pen.inertia_kgm2 + pen.mass_kg * pen.com_m * pen.com_m + jr};
+}
+
 /// The symmetric mass matrix [a b; b c] of (y, theta) and its determinant.
 struct MassMatrix {
   double a, b, c, det;
 };
 
 /// `cos_theta` is passed in: the caller has it from the sin/cos pair it needs anyway.
-MassMatrix wip_mass_matrix(double cos_theta, const Pendulum& pen, const WipParams& p) {
-  const double r = p.wheel_radius_m;
-  const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2; // J_r = n^2 J_m
-  const double a = p.wheel_mass_kg + pen.mass_kg + (p.wheel_inertia_kgm2 + jr) / (r * r);
-  const double b = pen.mass_kg * pen.com_m * cos_theta - jr / r;
-  const double c = pen.inertia_kgm2 + pen.mass_kg * pen.com_m * pen.com_m + jr;
+MassMatrix wip_mass_matrix(double cos_theta, const WipConstants& k) {
+  const double a = k.mass_a;
+  const double b = k.ml * cos_theta - k.jr_r;
+  const double c = k.mass_c;
   return {a, b, c, a * c - b * b}; // Delta = a c - b^2
 }
 
@@ -137,14 +154,24 @@ PlantState solve(const PlantState& x, const MassMatrix& mm, double r1, double r2
   return {x.omega_rps, theta_dd, x.v_mps, y_dd};
 }
 
-} // namespace
-
-PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, PlantAux* aux) {
-  const Pendulum pen = combined_pendulum(p);
-  const double ml = pen.mass_kg * pen.com_m;
+/// wip_derivative() with k = wip_constants(p); inlined into each of rk4_wip()'s stages.
+[[gnu::always_inline]] inline PlantState derivative(const PlantState& x, const PlantInput& u,
+                                                    const WipParams& p, const WipConstants& k,
+                                                    PlantAux* aux) {
+  const Pendulum& pen = k.pen;
+  const double ml = k.ml;
   const double r = p.wheel_radius_m;
-  const double s = std::sin(x.theta_rad);
-  const double c = std::cos(x.theta_rad);
+  // sin and cos of psi + alpha are those of psi on a level road (but for psi = +-0, where psi + 0
+  // may change the zero's sign): then one sin/cos pair serves both, as on the paper's plant
+  // without a road. Otherwise ("graded") the road needs sin psi and the pair of psi + alpha. The
+  // pairs are asked for explicitly, so that GCC does not split them into separate sin and cos
+  // calls across the branches.
+  const bool graded = u.road.active() && !(u.road.grade_rad == 0 && x.theta_rad != 0);
+  double s = 0, c = 0;
+  if (graded)
+    s = std::sin(x.theta_rad);
+  else
+    __builtin_sincos(x.theta_rad, &s, &c);
 
   double omega_rel_rps = x.v_mps / r - x.omega_rps; // omega_rel = y'/r - theta'
   // The stator turns with the platform, at psi' - phi' (docs/RIDING.md): the lean adds phi'.
@@ -175,7 +202,7 @@ PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipPar
     r1 = tau / r + ml * x.omega_rps * x.omega_rps * s - p.rolling_friction_n_s_per_m * x.v_mps + f;
     // R2 = m g l sin(theta) - tau + F_ext l cos(theta)
     r2 = ml * p.gravity_mps2 * s - tau + f * pen.com_m * c;
-    mm = wip_mass_matrix(c, pen, p);
+    mm = wip_mass_matrix(c, k);
   } else {
     // On a road inclined by alpha, with psi from the vertical (docs/RIDING.md): the pendulum's COM
     // sits at l (sin psi, cos psi) from an axle moving along (cos alpha, sin alpha), so the coupling
@@ -183,15 +210,15 @@ PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipPar
     // still m g l sin(psi) on the pendulum. Drag acts along the road at the rider's COM (arm
     // l_r cos(psi + alpha) about the axle), rolling resistance and the sway force along the road.
     const double m_tot = p.wheel_mass_kg + pen.mass_kg;
-    const double sa = std::sin(x.theta_rad + u.road.grade_rad);
-    const double ca = std::cos(x.theta_rad + u.road.grade_rad);
+    double sa = s, ca = c;
+    if (graded) __builtin_sincos(x.theta_rad + u.road.grade_rad, &sa, &ca);
     drag_n = drag_force_n(u.road, x.v_mps);
     rolling_n = rolling_force_n(u.road, x.v_mps, m_tot, p.gravity_mps2);
     grade_n = grade_force_n(u.road, m_tot, p.gravity_mps2);
     r1 = tau / r + ml * x.omega_rps * x.omega_rps * sa - p.rolling_friction_n_s_per_m * x.v_mps + f + drag_n +
          rolling_n + grade_n;
     r2 = ml * p.gravity_mps2 * s - tau + f * pen.com_m * ca + drag_n * p.rider_com_height_m * ca;
-    mm = wip_mass_matrix(ca, pen, p);
+    mm = wip_mass_matrix(ca, k);
   }
 
   // A force at the axle moves the wheel alone: R1 only (the pendulum feels it through the coupling).
@@ -216,6 +243,19 @@ PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipPar
   return dx;
 }
 
+} // namespace
+
+PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p, PlantAux* aux) {
+  return derivative(x, u, p, wip_constants(p), aux);
+}
+
+PlantState rk4_wip(const PlantState& x, const PlantInput& u, const WipParams& p, double dt, PlantAux* aux) {
+  const WipConstants k = wip_constants(p);
+  int stage = 0;
+  return rk4([&](const PlantState& s) { return derivative(s, u, p, k, ++stage == 4 ? aux : nullptr); }, x,
+             dt);
+}
+
 double road_moment_nm(const PlantState& x, const RoadLoad& road, const WipParams& p) {
   if (!road.active()) return 0;
   const double m_tot = p.wheel_mass_kg + p.body_mass_kg + p.rider_mass_kg;
@@ -227,7 +267,7 @@ double road_moment_nm(const PlantState& x, const RoadLoad& road, const WipParams
 
 LeanPlant lean_plant(const WipParams& p) {
   const Pendulum pen = combined_pendulum(p);
-  const MassMatrix mm = wip_mass_matrix(1, pen, p);
+  const MassMatrix mm = wip_mass_matrix(1, wip_constants(p));
   const double r = p.wheel_radius_m;
   const double jr = p.gear_ratio * p.gear_ratio * p.rotor_inertia_kgm2;
   return {pen.mass_kg * pen.com_m, r * mm.a - jr / r, p.gravity_mps2};
@@ -333,7 +373,7 @@ Linear linear_wip(const WipParams& p, double k_d, double k_w) {
   //   theta'' = (a m g l theta - (a + b/r) tau + b b_y v) / Delta
   //   y''     = (-b m g l theta + (c/r + b) tau - c b_y v) / Delta
   const Pendulum pen = combined_pendulum(p);
-  const MassMatrix mm = wip_mass_matrix(1, pen, p); // upright: cos 0 = 1
+  const MassMatrix mm = wip_mass_matrix(1, wip_constants(p)); // upright: cos 0 = 1
   const double r = p.wheel_radius_m;
   const double mgl = pen.mass_kg * p.gravity_mps2 * pen.com_m;
   const double by = p.rolling_friction_n_s_per_m;

@@ -312,13 +312,17 @@ private:
     in_.wheel_force_n = wheel_force;
     if (record_ && !res_.samples.empty() && control_instant) res_.samples.back().force_n = force;
     if (riding_) ride_inputs();
-    auto derivative = [&](const PlantState& st) {
-      return s_.model == VehicleModel::wip ? wip_derivative(st, in_, wip_, &aux_)
-                                           : cartpole_derivative(st, in_, s_.cartpole, wip_, &aux_);
-    };
     // aux (current, limit, y'') comes from RK4's last stage, evaluated at t + dt: a fifth
     // evaluation at the new state would cost a fifth of the plant's time for a 1 ms refinement.
-    x_ = rk4(derivative, x_, dt_);
+    // Only that stage fills it.
+    int stage = 0;
+    x_ = s_.model == VehicleModel::wip
+             ? rk4_wip(x_, in_, wip_, dt_, &aux_)
+             : rk4(
+                   [&](const PlantState& st) {
+                     return cartpole_derivative(st, in_, s_.cartpole, wip_, ++stage == 4 ? &aux_ : nullptr);
+                   },
+                   x_, dt_);
     if (aux_.current_limited || std::abs(duty_cmd_) >= 1) ++saturated_steps_;
     if (riding_) ride_account(t);
     if (thermal_) {
