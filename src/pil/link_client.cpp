@@ -340,6 +340,11 @@ void LinkClient::load_lqg(const core::LqgParams<double>& p) {
 }
 
 void LinkClient::load_supervisor(const core::SupervisorParams<float>& p) {
+  // The target would refuse them with bad_config alone; the rule is said here, in the precision the
+  // target judges them in (a set valid in double can round to an invalid one in float).
+  if (const char* rule = core::invalid_reason(p))
+    fail(std::string("the supervisor's thresholds break the rule ") + rule +
+         " (in float, as the target checks them): not sent");
   const int r = request(link::SupervisorMsg{p}, o_.retries);
   if (r < 0) fail("the target did not answer the supervisor's thresholds");
   if (r != static_cast<int>(link::AckResult::ok))

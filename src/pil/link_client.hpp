@@ -136,7 +136,8 @@ public:
   /// Sends the configuration; throws LinkError if it is refused or not answered.
   void configure(const link::ConfigMsg& c);
   /// Sends the supervisor's thresholds (before configure(), which the target applies them with).
-  /// Throws LinkError if the target refuses them or does not answer.
+  /// Throws LinkError if the target refuses them or does not answer, and before sending a set that
+  /// breaks a rule of core::valid_params (the message names it: core::invalid_reason).
   void load_supervisor(const core::SupervisorParams<float>& p);
   sim::ControlReply step(const sim::ControlInput& in, sim::Sample& row) override;
   void parameter_fault() override;

@@ -317,7 +317,9 @@ template <typename T> void lqg_matches_core_step() {
   EXPECT_LT(saturated, 400) << "the readings must exercise more than the clamp";
 }
 
-TEST(TargetController, LqgFromTheBlocksStepsAsTheCoreStepToTheBitInDouble) { lqg_matches_core_step<double>(); }
+TEST(TargetController, LqgFromTheBlocksStepsAsTheCoreStepToTheBitInDouble) {
+  lqg_matches_core_step<double>();
+}
 TEST(TargetController, LqgFromTheBlocksStepsAsTheCoreStepToTheBitInFloat) { lqg_matches_core_step<float>(); }
 
 TEST(TargetController, LqrIsRefusedUntilEveryBlockOfOneLoadArrived) {
@@ -418,6 +420,88 @@ TEST(Station, SaysHelloAndAcksAConfiguration) {
   EXPECT_EQ(a.request_type, static_cast<std::uint8_t>(FrameType::config));
   EXPECT_EQ(a.result, static_cast<std::uint8_t>(AckResult::ok));
   EXPECT_EQ(r.station.state(), TargetState::running);
+}
+
+/// A set broken in one rule at a time: the first that warn_duty breaks, an lv above the hv, ...
+core::SupervisorParams<float> broken(const char* rule) {
+  core::SupervisorParams<float> p{};
+  const std::string r = rule;
+  if (r == "warn_duty < pushback_duty") p.warn_duty = 0.85f; // the warning above its pushback
+  if (r == "warn_lv_cell_v < warn_hv_cell_v") {              // the low-voltage limits above the high
+    p.lv_cell_v = 4.26f;
+    p.warn_lv_cell_v = 4.28f; // each warning still before its own pushback
+  }
+  if (r == "warn_speed_kmh < speed_kmh") p.warn_speed_kmh = 40.f; // equal is not before
+  return p;
+}
+
+TEST(SupervisorParams, InvalidReasonNamesTheRuleTheSetBreaks) {
+  EXPECT_EQ(core::invalid_reason(core::SupervisorParams<float>{}), nullptr);
+  EXPECT_EQ(core::invalid_reason(core::SupervisorParams<double>{}), nullptr);
+  for (const char* rule :
+       {"warn_duty < pushback_duty", "warn_lv_cell_v < warn_hv_cell_v", "warn_speed_kmh < speed_kmh"}) {
+    const auto p = broken(rule);
+    EXPECT_FALSE(core::valid_params(p)) << rule;
+    ASSERT_NE(core::invalid_reason(p), nullptr) << rule;
+    EXPECT_STREQ(core::invalid_reason(p), rule);
+  }
+}
+
+TEST(SupervisorParams, InvalidReasonAgreesWithValidParamsFieldByField) {
+  // Every field set to values around and past its bounds, one field at a time: invalid_reason says
+  // nothing exactly when valid_params accepts (two writings of the same rules held together).
+  const float values[] = {-1e6f, -50.f,  -1.f, -0.f, 0.f,      1e-5f,     1e-4f, 0.01f, 0.1f,  0.5f,
+                          0.75f, 0.8f,   1.f,  1.5f, 2.f,      3.f,       4.2f,  4.3f,  5.f,   10.f,
+                          15.f,  20.f,   30.f, 40.f, 50.f,     60.f,      90.f,  100.f, 120.f, 200.f,
+                          250.f, 1000.f, 1e4f, 2e4f, INFINITY, -INFINITY, NAN};
+  constexpr std::size_t kFields = [] {
+    std::size_t n = 0;
+    core::SupervisorParams<float> a{};
+    core::for_each_param(a, a, [&](auto&, auto&) { ++n; });
+    return n;
+  }();
+  int refused = 0, cases = 0;
+  for (std::size_t field = 0; field < kFields; ++field)
+    for (const float v : values) {
+      core::SupervisorParams<float> p{};
+      std::size_t i = 0;
+      core::for_each_param(p, p, [&](auto& x, auto&) {
+        if (i++ != field) return;
+        if constexpr (std::is_same_v<std::remove_cvref_t<decltype(x)>, float>)
+          x = v;
+        else
+          x = static_cast<std::uint16_t>(std::isfinite(v) && v >= 0 && v < 65536 ? v : 0);
+      });
+      ++cases;
+      refused += !core::valid_params(p);
+      EXPECT_EQ(core::invalid_reason(p) == nullptr, core::valid_params(p)) << "field " << field << " = " << v;
+    }
+  EXPECT_GT(refused, cases / 2); // the values do reach past the bounds
+}
+
+TEST(Station, RefusesInconsistentSupervisorThresholdsAndKeepsThePreviousOnes) {
+  for (const char* rule : {"warn_duty < pushback_duty", "warn_lv_cell_v < warn_hv_cell_v"}) {
+    Rig r;
+    SupervisorMsg good{};
+    good.p.max_duty = 0.3f; // valid, and not the default: the one a refusal must leave
+    r.send(good, 1);
+    EXPECT_EQ(r.reply<AckMsg>(0).result, static_cast<std::uint8_t>(AckResult::ok)) << rule;
+    r.send(SupervisorMsg{broken(rule)}, 2);
+    const AckMsg a = r.reply<AckMsg>(1);
+    EXPECT_EQ(a.request_seq, 2) << rule;
+    EXPECT_EQ(a.request_type, static_cast<std::uint8_t>(FrameType::supervisor)) << rule;
+    EXPECT_EQ(a.result, static_cast<std::uint8_t>(AckResult::bad_config)) << rule;
+    // The configuration that follows runs on the accepted set: a 22 deg lean saturates the duty
+    // at its max_duty of 0.3 (the broken set has the default 1).
+    ConfigMsg c = config(ControllerId::pid);
+    c.flags = kEngaged;
+    r.send(c, 3);
+    ASSERT_EQ(r.reply<AckMsg>(2).result, static_cast<std::uint8_t>(AckResult::ok)) << rule;
+    r.send(r.sample(1000), 0);
+    const TelemetryMsg t = r.reply<TelemetryMsg>(3);
+    EXPECT_EQ(t.safety, static_cast<std::uint8_t>(core::SafetyState::running)) << rule;
+    EXPECT_FLOAT_EQ(std::abs(t.duty_cmd), 0.3f) << rule;
+  }
 }
 
 TEST(Station, RefusesSamplesBeforeAConfigurationWithTheMotorOff) {

@@ -219,6 +219,81 @@ template <typename T> inline bool valid_params(const SupervisorParams<T>& p) {
          in(p.quickstop_kmh, T(0), T(10)) && in_open_low(p.quickstop_deg, T(0), T(90));
 }
 
+/// The first rule of valid_params() that `p` breaks, as the field and what it must be ("warn_duty <
+/// pushback_duty"), or nullptr if it breaks none: what a refusal names (the host before it sends
+/// the thresholds to a target). The same rules in the same order as valid_params(), which stays the
+/// per-step check; tests/link/target_test.cpp holds the two against each other.
+template <typename T> constexpr const char* invalid_reason(const SupervisorParams<T>& p) {
+  auto in = [](T x, T lo, T hi) { return x >= lo && x <= hi; };
+  auto in_open_low = [](T x, T lo, T hi) { return x > lo && x <= hi; };
+  auto rate = [&](T x) { return in_open_low(x, T(0), T(100)); };
+  auto angle = [&](T x) { return in(x, T(0), T(15)); };
+  struct Rule {
+    bool ok;
+    const char* name;
+  };
+  const Rule rules[] = {
+      {in_open_low(p.engage_pitch_deg, T(0), T(30)), "engage_pitch_deg in (0, 30]"},
+      {in(p.soft_start_s, T(0), T(10)), "soft_start_s in [0, 10]"},
+      {in_open_low(p.max_duty, T(0), T(1)), "max_duty in (0, 1]"},
+      {in_open_low(p.pitch_limit_deg, p.engage_pitch_deg, T(90)),
+       "pitch_limit_deg in (engage_pitch_deg, 90]"},
+      {in(p.pitch_hold_s, T(0), T(5)), "pitch_hold_s in [0, 5]"},
+      {in(p.rider_off_hold_s, T(0), T(5)), "rider_off_hold_s in [0, 5]"},
+      {in(p.max_dt_s, T(1e-4), T(1)), "max_dt_s in [1e-4, 1]"},
+      {in_open_low(p.rate_range_dps, T(0), T(1e4)), "rate_range_dps in (0, 1e4]"},
+      {in(p.range_hold_s, T(0), T(5)), "range_hold_s in [0, 5]"},
+      {in(p.stuck_s, T(0), T(60)), "stuck_s in [0, 60]"},
+      {in_open_low(p.comp_tau_s, T(0), T(100)), "comp_tau_s in (0, 100]"},
+      {in_open_low(p.disagree_deg, T(0), T(90)), "disagree_deg in (0, 90]"},
+      {in(p.disagree_hold_s, T(0), T(5)), "disagree_hold_s in [0, 5]"},
+      {in_open_low(p.pushback_duty, T(0), T(1)), "pushback_duty in (0, 1]"},
+      {angle(p.pushback_deg), "pushback_deg in [0, 15]"},
+      {rate(p.pushback_rate_dps), "pushback_rate_dps in (0, 100]"},
+      {rate(p.pushback_release_dps), "pushback_release_dps in (0, 100]"},
+      {p.warn_duty > T(0), "warn_duty > 0"},
+      {p.warn_duty < p.pushback_duty, "warn_duty < pushback_duty"},
+      {in_open_low(p.speed_kmh, T(0), T(200)), "speed_kmh in (0, 200]"},
+      {p.warn_speed_kmh > T(0), "warn_speed_kmh > 0"},
+      {p.warn_speed_kmh < p.speed_kmh, "warn_speed_kmh < speed_kmh"},
+      {angle(p.speed_deg), "speed_deg in [0, 15]"},
+      {rate(p.speed_rate_dps), "speed_rate_dps in (0, 100]"},
+      {in(p.cells, T(1), T(40)), "cells in [1, 40]"},
+      {p.hv_cell_v <= T(5), "hv_cell_v <= 5"},
+      {p.warn_hv_cell_v < p.hv_cell_v, "warn_hv_cell_v < hv_cell_v"},
+      {angle(p.hv_deg), "hv_deg in [0, 15]"},
+      {rate(p.hv_rate_dps), "hv_rate_dps in (0, 100]"},
+      {p.lv_cell_v >= T(2), "lv_cell_v >= 2"},
+      {p.lv_cell_v < p.warn_lv_cell_v, "lv_cell_v < warn_lv_cell_v"},
+      {p.warn_lv_cell_v < p.warn_hv_cell_v, "warn_lv_cell_v < warn_hv_cell_v"},
+      {angle(p.lv_deg), "lv_deg in [0, 15]"},
+      {rate(p.lv_rate_dps), "lv_rate_dps in (0, 100]"},
+      {in(p.lv_filter_s, T(0), T(60)), "lv_filter_s in [0, 60]"},
+      {in(p.lv_release_v, T(0), T(1)), "lv_release_v in [0, 1]"},
+      {p.temp_motor_c <= T(250), "temp_motor_c <= 250"},
+      {p.warn_temp_motor_c > T(-50), "warn_temp_motor_c > -50"},
+      {p.warn_temp_motor_c < p.temp_motor_c, "warn_temp_motor_c < temp_motor_c"},
+      {angle(p.temp_deg), "temp_deg in [0, 15]"},
+      {rate(p.temp_rate_dps), "temp_rate_dps in (0, 100]"},
+      {in(p.walk_kmh, T(0), T(50)), "walk_kmh in [0, 50]"},
+      {in_open_low(p.stop_deg, T(0), T(15)), "stop_deg in (0, 15]"},
+      {in_open_low(p.stop_gain_deg_per_kmh, T(0), T(10)), "stop_gain_deg_per_kmh in (0, 10]"},
+      {rate(p.stop_rate_dps), "stop_rate_dps in (0, 100]"},
+      {in_open_low(p.stop_done_kmh, T(0), T(10)), "stop_done_kmh in (0, 10]"},
+      {in(p.stop_hold_s, T(0), T(5)), "stop_hold_s in [0, 5]"},
+      {in(p.rate_track_s, T(0.01), T(1)), "rate_track_s in [0.01, 1]"},
+      {in(p.bias_tau_s, T(0.1), T(1000)), "bias_tau_s in [0.1, 1000]"},
+      {in_open_low(p.dead_reckon_s, T(0), T(120)), "dead_reckon_s in (0, 120]"},
+      {in(p.half_pad_kmh, T(0), T(50)), "half_pad_kmh in [0, 50]"},
+      {in(p.half_pad_hold_s, T(0), T(5)), "half_pad_hold_s in [0, 5]"},
+      {in(p.quickstop_kmh, T(0), T(10)), "quickstop_kmh in [0, 10]"},
+      {in_open_low(p.quickstop_deg, T(0), T(90)), "quickstop_deg in (0, 90]"},
+  };
+  for (const Rule& r : rules)
+    if (!r.ok) return r.name;
+  return nullptr;
+}
+
 /// Every field of two parameter sets side by side, in one order: f(a.x, b.x) for each. The one
 /// list of SupervisorParams' fields, for copying between precisions and for the serial link,
 /// which carries them to the target (link::ConfigMsg).

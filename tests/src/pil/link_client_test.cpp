@@ -90,9 +90,10 @@ TEST(LinkClient, EveryFaultScenarioEndsAsExpectedWithTheSupervisorOnTheTarget) {
   // the same nine faults: the same outcome and reason, detected within a control period or two.
   PilOptions o;
   o.link.reply_timeout_s = 0.001;
-  const auto target = sim::run_faults(
-      sim::list_faults(), sim::ControllerKind::amlfc,
-      [&](const sim::Scenario& s, const sim::ControllerChoice& k) { return run_on_target(s, k.kind, o, false); });
+  const auto target = sim::run_faults(sim::list_faults(), sim::ControllerKind::amlfc,
+                                      [&](const sim::Scenario& s, const sim::ControllerChoice& k) {
+                                        return run_on_target(s, k.kind, o, false);
+                                      });
   const auto host = sim::run_faults(sim::list_faults(), sim::ControllerKind::amlfc);
   ASSERT_EQ(target.size(), 9u);
   ASSERT_EQ(host.size(), target.size());
@@ -194,8 +195,25 @@ TEST(LinkClient, ARefusedLqgBlockIsAnErrorThatNamesIt) {
     send_setup(c, setup);
     FAIL() << "a non-finite LQG was taken";
   } catch (const LinkError& e) {
-    EXPECT_NE(std::string(e.what()).find("refused LQG block 9 (bad_lqg_block)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("refused LQG block 9 (bad_lqg_block)"), std::string::npos)
+        << e.what();
   }
+}
+
+TEST(LinkClient, InconsistentSupervisorThresholdsAreRefusedByRuleBeforeTheySail) {
+  LocalTarget target;
+  LinkClient c(target, {});
+  c.wait_hello();
+  auto setup = make_setup(short_scenario("balance", 1), sim::ControllerKind::amlfc);
+  setup.config.supervisor.warn_duty = 0.85f; // above its pushback at 0.8
+  try {
+    send_setup(c, setup);
+    FAIL() << "a warning above its pushback was sent";
+  } catch (const LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("warn_duty < pushback_duty"), std::string::npos) << e.what();
+  }
+  // Nothing reached the target: it has no configuration, the link's counters saw only the hello.
+  EXPECT_EQ(c.counters().decoder.frames_ok, 1u);
 }
 
 TEST(LinkClient, AnLqrConfigWithoutTheBlocksIsRefusedByName) {
