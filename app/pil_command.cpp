@@ -1,6 +1,7 @@
 // amlfc pil: the scenario's plant on the host against the firmware in QEMU (processor-in-the-loop),
 // compared with the same target code run on the host in float; --report: what the image costs.
 #include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -117,40 +118,104 @@ void print_text(const pil::PilResult& r) {
               r.controller_cost.max, t.stack_used_bytes, r.hello.stack_bytes, r.pil_wall_s);
 }
 
-void print_report(const std::string& image, const sim::Scenario& scenario, const pil::PilOptions& o) {
+// The control code's budget (docs/FIRMWARE.md, "Budget"): what `pil --report` judges the image by.
+constexpr std::uint64_t kControlFlashBudget = 24 * 1024; // [bytes]
+constexpr std::uint64_t kControlRamBudget = 3 * 1024;    // [bytes]
+constexpr double kStepBudget = 5000;                     // [instructions] the whole control step, max
+
+struct ControllerCost {
+  const char* name;
+  pil::PilResult r;
+  bool step_within() const { return r.cost.max <= kStepBudget; }
+};
+
+nlohmann::json cost_json(const pil::StepCost& c) {
+  return {{"mean", c.mean}, {"min", c.min}, {"max", c.max}, {"steps", c.steps}};
+}
+
+nlohmann::json report_json(const std::string& image, const sim::Scenario& scenario, const pil::PilOptions& o,
+                           const pil::ImageSize& z, const std::vector<ControllerCost>& costs) {
+  nlohmann::json controllers = nlohmann::json::array();
+  for (const auto& c : costs)
+    controllers.push_back({{"name", c.name},
+                           {"controller_step", cost_json(c.r.controller_cost)},
+                           {"whole_step", cost_json(c.r.cost)},
+                           {"stack_used_bytes", c.r.target_stats.stack_used_bytes},
+                           {"delta_rmse_deg", c.r.vs_float.delta_rmse_deg},
+                           {"within",
+                            {{"whole_step_instructions", c.step_within()},
+                             {"delta_rmse_deg", c.r.vs_float.delta_rmse_deg <= kTargetDeltaRmseDeg}}}});
+  return {{"image", image},
+          {"scenario", scenario.name},
+          {"duration_s", scenario.run.duration_s},
+          {"icount_shift", o.qemu.icount_shift},
+          {"control_flash_bytes", z.control_flash()},
+          {"control_ram_bytes", z.control_ram()},
+          {"rest_flash_bytes", z.flash() - z.control_flash()},
+          {"rest_ram_bytes", z.data + z.bss - z.control_ram()},
+          {"stack_reserved_bytes", z.stack},
+          {"total_flash_bytes", z.flash()},
+          {"total_ram_bytes", z.ram()},
+          {"heap_symbols", z.heap_symbols},
+          {"budget",
+           {{"control_flash_bytes", kControlFlashBudget},
+            {"control_ram_bytes", kControlRamBudget},
+            {"whole_step_instructions", kStepBudget},
+            {"delta_rmse_deg", kTargetDeltaRmseDeg}}},
+          {"within",
+           {{"control_flash_bytes", z.control_flash() <= kControlFlashBudget},
+            {"control_ram_bytes", z.control_ram() <= kControlRamBudget},
+            {"no_heap", z.heap_symbols.empty()}}},
+          {"controllers", controllers}};
+}
+
+const char* verdict(bool within) { return within ? "within" : "OVER"; }
+
+void print_report(const std::string& image, const sim::Scenario& scenario, const pil::PilOptions& o,
+                  bool json) {
   const pil::ImageSize z = pil::measure_image(image);
-  std::printf("image %s\n", image.c_str());
-  std::printf("| | flash (bytes) | RAM (bytes) |\n|---|---:|---:|\n");
-  std::printf("| control code (control*.cpp + libm) | %llu | %llu |\n",
-              static_cast<unsigned long long>(z.control_flash()),
-              static_cast<unsigned long long>(z.control_ram()));
-  std::printf("| the rest (startup, board, link, libc, libgcc) | %llu | %llu |\n",
-              static_cast<unsigned long long>(z.flash() - z.control_flash()),
-              static_cast<unsigned long long>(z.data + z.bss - z.control_ram()));
-  std::printf("| stack (reserved) | | %llu |\n", static_cast<unsigned long long>(z.stack));
-  std::printf("| total | %llu | %llu |\n", static_cast<unsigned long long>(z.flash()),
-              static_cast<unsigned long long>(z.ram()));
-  std::printf("control code: %s 16 KB flash, %s 2 KB RAM\n", z.control_flash() <= 16384 ? "within" : "OVER",
-              z.control_ram() <= 2048 ? "within" : "OVER");
-  std::printf("heap: %s\n", z.heap_symbols.empty()
-                                ? "none (no heap section; malloc, free and _sbrk are not linked)"
-                                : ("LINKED: " + z.heap_symbols.front()).c_str());
-  std::printf("\ninstructions per control step (%s, %.0f s, -icount shift=%d):\n", scenario.name.c_str(),
-              scenario.run.duration_s, o.qemu.icount_shift);
-  std::printf(
-      "whole step: counts to units, e and de, the controller, its duty, the supervisor, PWM, telemetry\n");
-  std::printf("| controller | controller step: mean | min | max | whole step: mean | min | max | stack used "
-              "(bytes) | dRMSE vs host float (deg) |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const auto& c : sim::controllers()) {
-    if (c.kind == sim::ControllerKind::pid_tuned) continue; // the pid code with other gains
-    const char* name = c.name;
-    const auto r = pil::run_pil(scenario, c.kind, o);
-    std::printf("| %s | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %u | %.3g |\n", name,
-                r.controller_cost.mean, r.controller_cost.min, r.controller_cost.max, r.cost.mean, r.cost.min,
-                r.cost.max, r.target_stats.stack_used_bytes, r.vs_float.delta_rmse_deg);
+  auto ull = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  if (!json) {
+    std::printf("image %s\n", image.c_str());
+    std::printf("| | flash (bytes) | RAM (bytes) |\n|---|---:|---:|\n");
+    std::printf("| control code (control*.cpp + libm) | %llu | %llu |\n", ull(z.control_flash()),
+                ull(z.control_ram()));
+    std::printf("| the rest (startup, board, link, libc, libgcc) | %llu | %llu |\n",
+                ull(z.flash() - z.control_flash()), ull(z.data + z.bss - z.control_ram()));
+    std::printf("| stack (reserved) | | %llu |\n", ull(z.stack));
+    std::printf("| total | %llu | %llu |\n", ull(z.flash()), ull(z.ram()));
+    std::printf("control code: flash %llu of %llu bytes (%s), RAM %llu of %llu bytes (%s)\n",
+                ull(z.control_flash()), ull(kControlFlashBudget),
+                verdict(z.control_flash() <= kControlFlashBudget), ull(z.control_ram()),
+                ull(kControlRamBudget), verdict(z.control_ram() <= kControlRamBudget));
+    std::printf("heap: %s\n", z.heap_symbols.empty()
+                                  ? "none (no heap section; malloc, free and _sbrk are not linked)"
+                                  : ("LINKED: " + z.heap_symbols.front()).c_str());
+    std::printf("\ninstructions per control step (%s, %.0f s, -icount shift=%d):\n", scenario.name.c_str(),
+                scenario.run.duration_s, o.qemu.icount_shift);
+    std::printf("whole step: counts to units, e and de, the controller, its duty, the supervisor, PWM, "
+                "telemetry; budget: its max <= %.0f\n",
+                kStepBudget);
+    std::printf(
+        "| controller | controller step: mean | min | max | whole step: mean | min | max | budget %.0f "
+        "| stack used (bytes) | dRMSE vs host float (deg) |\n",
+        kStepBudget);
+    std::printf("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|\n");
     std::fflush(stdout);
   }
+  std::vector<ControllerCost> costs;
+  for (const auto& c : sim::controllers()) {
+    if (c.kind == sim::ControllerKind::pid_tuned) continue; // the pid code with other gains
+    costs.push_back({c.name, pil::run_pil(scenario, c.kind, o)});
+    if (json) continue;
+    const auto& r = costs.back().r;
+    std::printf("| %s | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %s | %u | %.3g |\n", c.name,
+                r.controller_cost.mean, r.controller_cost.min, r.controller_cost.max, r.cost.mean, r.cost.min,
+                r.cost.max, verdict(costs.back().step_within()), r.target_stats.stack_used_bytes,
+                r.vs_float.delta_rmse_deg);
+    std::fflush(stdout);
+  }
+  if (json) std::printf("%s\n", report_json(image, scenario, o, z, costs).dump().c_str());
 }
 
 } // namespace
@@ -172,17 +237,18 @@ void add_pil_command(CLI::App& root) {
   cmd->add_option("--scenario", o->scenario, "A built-in scenario name or a .toml file")
       ->type_name("NAME|FILE")
       ->capture_default_str();
-  cmd->add_option("--controller", o->controller, controller_help())
-      ->type_name("NAME")
-      ->capture_default_str();
+  cmd->add_option("--controller", o->controller, controller_help())->type_name("NAME")->capture_default_str();
   cmd->add_option("--set", o->sets, "Override a scenario key (repeatable), as for `amlfc run`")
       ->type_name("KEY=VALUE");
   cmd->add_option("--out", o->out, "Write the PIL run's CSV (the columns of `amlfc run`)")->type_name("FILE");
-  cmd->add_flag("--json", o->json, "Print the metrics as JSON (the object of `amlfc run` plus \"pil\")");
+  cmd->add_flag("--json", o->json,
+                "Print the metrics as JSON (the object of `amlfc run` plus \"pil\"); with --report, the\n"
+                "report's figures and a verdict per budget as one JSON object");
   cmd->add_flag(
       "--report", o->report,
       "Print what the image costs: flash and RAM (control code and the rest), heap, and instructions\n"
-      "and stack per control step of every controller on the scenario");
+      "and stack per control step of every controller on the scenario, each against its budget\n"
+      "(control code <= 24 KB flash and <= 3 KB RAM, whole step <= 5,000 instructions)");
   add_target_options(cmd, o->target);
   cmd->callback([o] {
     const auto kind = sim::parse_controller(o->controller);
@@ -194,7 +260,7 @@ void add_pil_command(CLI::App& root) {
     auto scenario = sim::load_scenario(o->scenario);
     for (const auto& s : o->sets) sim::apply_override(scenario, s);
     if (o->report) {
-      print_report(o->target.qemu.image, scenario, o->target);
+      print_report(o->target.qemu.image, scenario, o->target, o->json);
       return;
     }
     const pil::PilResult r = pil::run_pil(scenario, kind.kind, o->target);

@@ -16,8 +16,8 @@ set(AMLFC_FW_OPT "-O2" CACHE STRING "Optimisation of the image")
 set(CMAKE_CXX_FLAGS_RELEASE "${AMLFC_FW_OPT}")
 
 # The control code's run-once part (control_setup.cpp: configuration, the parameter checks, the
-# parameter fault) and AFSMC's step, which has no instruction target, for size: measured, 1.2 KB
-# less flash, nothing added to an AMLFC step. The step (control.cpp) keeps AMLFC_FW_OPT.
+# parameter fault) and the safety supervisor's step, for size. The step (control.cpp: every
+# controller's step, AFSMC's included, which the 5,000-instruction budget needs) keeps AMLFC_FW_OPT.
 set(AMLFC_FW_SETUP_OPT "-Os" CACHE STRING "Optimisation of firmware/src/control_setup.cpp")
 
 set(LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)

@@ -30,10 +30,6 @@ void control_parameter_fault() { detail::controller().parameter_fault(); }
 
 } // namespace fw
 
-template amlfc::core::ControlOutput<float>
-amlfc::core::step<float, 5, 5>(const amlfc::core::AfsmcParams<float, 5, 5>&,
-                               amlfc::core::AfsmcState<float, 5, 5>&, const amlfc::core::AfsmcInput<float>&,
-                               float, amlfc::core::AfsmcTelemetry<float, 5, 5>*);
 template amlfc::core::SupervisorOutput<float>
 amlfc::core::step<float>(const amlfc::core::SupervisorParams<float>&, amlfc::core::SupervisorState<float>&,
                          const amlfc::core::SupervisorInput<float>&,

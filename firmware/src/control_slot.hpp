@@ -28,13 +28,10 @@ inline Controller& controller() {
 
 } // namespace fw::detail
 
-// AFSMC's step (1.7 KB) and the safety supervisor's (2 KB at -O2, 1.7 KB at -Os), which have no
-// instruction target of their own, are compiled with the run-once code, for size: control.cpp
-// calls them but does not instantiate them.
-extern template amlfc::core::ControlOutput<float>
-amlfc::core::step<float, 5, 5>(const amlfc::core::AfsmcParams<float, 5, 5>&,
-                               amlfc::core::AfsmcState<float, 5, 5>&, const amlfc::core::AfsmcInput<float>&,
-                               float, amlfc::core::AfsmcTelemetry<float, 5, 5>*);
+// The safety supervisor's step (2 KB at -O2, 1.7 KB at -Os) is compiled with the run-once code, for
+// size: control.cpp calls it but does not instantiate it. Measured, -O2 would take 154 instructions
+// off every whole step for 1.3 KB of flash (docs/PERFORMANCE.md). AFSMC's step stays in
+// control.cpp at -O2: at -Os it cost 402 instructions a step, past the 5,000 of the budget.
 extern template amlfc::core::SupervisorOutput<float>
 amlfc::core::step<float>(const amlfc::core::SupervisorParams<float>&, amlfc::core::SupervisorState<float>&,
                          const amlfc::core::SupervisorInput<float>&,
