@@ -3,6 +3,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <vector>
+
 #include "app/cli_support.hpp"
 #include "pil/link_client.hpp"
 
@@ -55,6 +60,63 @@ TEST_F(Cli, PilWritesTheCsvAndJsonOfRunPlusTheComparison) {
   const std::string a = slurp(csv), b = slurp(host);
   EXPECT_EQ(a.substr(0, a.find('\n')), b.substr(0, b.find('\n')));
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), std::count(b.begin(), b.end(), '\n'));
+}
+
+TEST_F(Cli, PilReportJsonHasEveryFigureOfTheTableAndAVerdictPerBudget) {
+  if (!have_target()) GTEST_SKIP() << "qemu-system-arm or the firmware image is missing";
+  const std::string args = "pil --report --set scenario.duration_s=0.5";
+  const auto text = run(args), json = run(args + " --json");
+  ASSERT_EQ(text.code, 0) << text.err;
+  ASSERT_EQ(json.code, 0) << json.err;
+  const auto j = nlohmann::json::parse(json.out); // one object, nothing else on stdout
+  EXPECT_EQ(j["scenario"], "balance");
+  EXPECT_EQ(j["budget"]["control_flash_bytes"], 24576);
+  EXPECT_EQ(j["budget"]["control_ram_bytes"], 3072);
+  EXPECT_EQ(j["budget"]["whole_step_instructions"], 5000);
+  const auto flash = j["control_flash_bytes"].get<unsigned>(), ram = j["control_ram_bytes"].get<unsigned>();
+  EXPECT_EQ(j["within"]["control_flash_bytes"], flash <= 24576);
+  EXPECT_EQ(j["within"]["control_ram_bytes"], ram <= 3072);
+  EXPECT_EQ(j["total_flash_bytes"].get<unsigned>(), flash + j["rest_flash_bytes"].get<unsigned>());
+  // The table's rows, read back: the same figures (the counts repeat run after run; the stack,
+  // painted and read at the end, moves with where interrupts land, so it is only checked present).
+  std::istringstream lines(text.out);
+  std::map<std::string, std::vector<std::string>> rows;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| ", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream l(line.substr(2));
+    for (std::string c; std::getline(l, c, '|');) {
+      const auto a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : c.substr(a, b - a + 1));
+    }
+          rows[cells[0]] = cells;
+  }
+  ASSERT_TRUE(rows.count("control code (control*.cpp + libm)")) << text.out;
+  EXPECT_EQ(rows["control code (control*.cpp + libm)"][1], std::to_string(flash));
+  EXPECT_EQ(rows["control code (control*.cpp + libm)"][2], std::to_string(ram));
+  ASSERT_EQ(j["controllers"].size(), 5u);
+  for (const auto& c : j["controllers"]) {
+    const std::string name = c["name"];
+    ASSERT_TRUE(rows.count(name)) << name << "\n" << text.out;
+    const auto& r = rows[name];
+    auto fig = [](const nlohmann::json& v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.0f", v.get<double>());
+      return std::string(b);
+    };
+    EXPECT_EQ(r[1], fig(c["controller_step"]["mean"])) << name;
+    EXPECT_EQ(r[2], fig(c["controller_step"]["min"])) << name;
+    EXPECT_EQ(r[3], fig(c["controller_step"]["max"])) << name;
+    EXPECT_EQ(r[4], fig(c["whole_step"]["mean"])) << name;
+    EXPECT_EQ(r[5], fig(c["whole_step"]["min"])) << name;
+    EXPECT_EQ(r[6], fig(c["whole_step"]["max"])) << name;
+    const bool within = c["whole_step"]["max"].get<double>() <= 5000;
+    EXPECT_EQ(c["within"]["whole_step_instructions"], within) << name;
+    EXPECT_EQ(r[7], within ? "within" : "OVER") << name;
+    EXPECT_GT(c["stack_used_bytes"].get<unsigned>(), 0u) << name;
+    EXPECT_EQ(c["delta_rmse_deg"].get<double>(), 0.0) << name << ": the target matches its float twin";
+    EXPECT_GT(c["whole_step"]["min"].get<double>(), c["controller_step"]["max"].get<double>()) << name;
+  }
 }
 
 } // namespace

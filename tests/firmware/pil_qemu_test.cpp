@@ -2,7 +2,12 @@
 // plant, the link's error handling on the real target, and what the image costs.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <thread>
 
 #include "pil/link_client.hpp"
@@ -124,6 +129,102 @@ TEST(Pil, ARideTo25KmhRunsTheCurrentDriveOnTheTargetAndMatchesTheHostFloatRun) {
   EXPECT_LE(r.vs_float.max_delta_duty, 2.0 / 255) << "at most a PWM step or two apart";
   EXPECT_EQ(r.qemu_exit, 0);
   EXPECT_EQ(r.target_stats.bad_crc + r.target_stats.bad_header + r.target_stats.lost, 0u);
+}
+
+namespace {
+
+/// What the supervisor said at one control step (the telemetry of protocol 4).
+struct Verdict {
+  core::SafetyState safety;
+  core::Fault fault;
+  core::Reason warning, pushback_reason;
+  core::Mode mode;
+  core::Fault mode_fault;
+  friend bool operator==(const Verdict&, const Verdict&) = default;
+};
+
+/// A port that passes every step on and keeps the supervisor's verdict of each.
+class Recorder : public sim::ControlPort {
+public:
+  explicit Recorder(sim::ControlPort& inner) : inner_(inner) {}
+  sim::ControlReply step(const sim::ControlInput& in, sim::Sample& row) override {
+    const sim::ControlReply r = inner_.step(in, row);
+    verdicts.push_back({r.safety, r.fault, r.warning, r.pushback_reason, r.mode, r.mode_fault});
+    return r;
+  }
+  void parameter_fault() override { inner_.parameter_fault(); }
+  std::vector<Verdict> verdicts;
+
+private:
+  sim::ControlPort& inner_;
+};
+
+/// The scenario with the chain on the firmware in QEMU (`qemu`) or on the host in float.
+std::vector<Verdict> verdicts_on_target(const sim::Scenario& s, bool qemu) {
+  const TargetSetup setup = make_setup(s, sim::ControllerKind::amlfc);
+  auto run = [&](Transport& t) {
+    LinkClient client(t, {});
+    client.wait_hello();
+    send_setup(client, setup);
+    Recorder rec(client);
+    sim::run(s, sim::ControllerKind::amlfc, false, &rec);
+    if (qemu) client.stop();
+    return rec.verdicts;
+  };
+  if (!qemu) {
+    LocalTarget local;
+    return run(local);
+  }
+  QemuTarget q(options());
+  auto v = run(q);
+  EXPECT_EQ(q.finish(5), 0);
+  return v;
+}
+
+} // namespace
+
+TEST(Pil, WarningsPushbackReasonsAndDegradedModesComeBackAsTheHostFloatTwinsSampleBySample) {
+  REQUIRE_TARGET();
+  // At 25 km/h on the euc the gyro drops out (its ADC at the bottom rail): the supervisor rides on
+  // in the gyro-lost mode, warns, pushes the nose up to stop and then takes the motor away. Then the
+  // overspeed ride, cut where the rider has passed the speed and duty warnings into the pushback.
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("amlfc_pil_verdicts_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "gyro_dropout_cruising.toml";
+  std::ofstream(file)
+      << "[scenario]\nduration_s = 14\nseed = 1\nrmse_samples = 2800\n"
+         "[vehicle]\npreset = \"euc\"\n"
+         "[rider]\nspeed_profile = [[0, 0], [1, 0], [7, 25], [27, 25]]\nobeys_pushback = true\n"
+         "[[events]]\ntype = \"sensor_fault\"\nt_s = 9\nsensor = \"gyro\"\nfault = \"dropout\"\n";
+  auto overspeed = sim::load_scenario("ride/overspeed_ignoring_pushback");
+  overspeed.run.duration_s = 15;
+  overspeed.run.rmse_samples = 3000;
+  const sim::Scenario scenarios[] = {sim::load_scenario(file.string()), overspeed};
+  std::filesystem::remove_all(dir);
+  std::set<core::Reason> warnings, reasons;
+  std::set<core::Mode> modes;
+  for (const auto& s : scenarios) {
+    const auto host = verdicts_on_target(s, false), target = verdicts_on_target(s, true);
+    ASSERT_EQ(target.size(), host.size()) << s.name;
+    for (std::size_t i = 0; i < host.size(); ++i) {
+      const Verdict &t = target[i], &h = host[i];
+      ASSERT_TRUE(t == h) << s.name << " step " << i << ": target warning " << core::to_string(t.warning)
+                          << " reason " << core::to_string(t.pushback_reason) << " mode "
+                          << core::to_string(t.mode) << ", host " << core::to_string(h.warning) << " "
+                          << core::to_string(h.pushback_reason) << " " << core::to_string(h.mode);
+      warnings.insert(t.warning);
+      reasons.insert(t.pushback_reason);
+      modes.insert(t.mode);
+    }
+  }
+  // The runs did say something: the comparison covers warnings, reasons and a degraded mode.
+  std::string said;
+  for (const auto w : warnings) said += std::string(" warning ") + core::to_string(w);
+  for (const auto r : reasons) said += std::string(" reason ") + core::to_string(r);
+  EXPECT_TRUE(warnings.count(core::Reason::stop) && warnings.count(core::Reason::duty)) << said;
+  EXPECT_TRUE(reasons.count(core::Reason::stop) && reasons.count(core::Reason::duty)) << said;
+  EXPECT_TRUE(modes.count(core::Mode::gyro_lost));
 }
 
 TEST(Pil, TheSupervisorOnTheTargetLatchesANanBurstAndStopsTheMotor) {
