@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -247,6 +248,37 @@ TEST(Pil, TheSupervisorOnTheTargetLatchesANanBurstAndStopsTheMotor) {
     }
   }
   EXPECT_GT(driven, 100);
+}
+
+TEST(Pil, FaultsAtSpeedEndOnTheTargetAsOnTheHost) {
+  REQUIRE_TARGET();
+  // Three of the at-speed cases, one per kind of ending: a degraded mode on one sensor (gyro), on
+  // the other (inclinometer), and a fault that only limits. `amlfc faults --pil` runs all of them.
+  std::vector<std::string> names;
+  const auto all = sim::list_faults();
+  for (const char* n :
+       {"gyro_dropout_at_speed", "inclinometer_stuck_at_speed", "current_limit_halved_at_speed"})
+    if (std::find(all.begin(), all.end(), n) != all.end()) names.push_back(n);
+  if (names.empty()) GTEST_SKIP() << "no *_at_speed fault scenarios in scenarios/faults/";
+  PilOptions o;
+  o.qemu = options();
+  const auto target = sim::run_faults(names, sim::ControllerKind::amlfc,
+                                      [&](const sim::Scenario& s, const sim::ControllerChoice& k) {
+                                        return run_on_target(s, k.kind, o, true);
+                                      });
+  const auto host = sim::run_faults(names, sim::ControllerKind::amlfc);
+  ASSERT_EQ(target.size(), names.size());
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    const auto &t = target[i], &h = host[i];
+    EXPECT_TRUE(t.as_expected) << t.name << ": " << core::to_string(t.metrics.fault) << ", "
+                               << sim::to_string(t.outcome);
+    EXPECT_EQ(t.outcome, h.outcome) << t.name;
+    EXPECT_EQ(t.metrics.fault, h.metrics.fault) << t.name;
+    EXPECT_EQ(t.metrics.fell, h.metrics.fell) << t.name;
+    if (t.detected && h.detected) {
+      EXPECT_NEAR(t.detect_ms, h.detect_ms, 10.0) << t.name;
+    }
+  }
 }
 
 TEST(Pil, LqrRunsTheHostsLqgOnTheTargetAndMatchesTheHostFloatRun) {
