@@ -62,6 +62,16 @@ TEST_F(Cli, PilWritesTheCsvAndJsonOfRunPlusTheComparison) {
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), std::count(b.begin(), b.end(), '\n'));
 }
 
+TEST_F(Cli, PilRefusesThresholdsThatRoundToAnInconsistentSetInFloatNamingTheRule) {
+  if (!have_target()) GTEST_SKIP() << "qemu-system-arm or the firmware image is missing";
+  // In double the duty warning (0.75) is below its pushback; in float the two are equal, which the
+  // target would refuse with bad_config alone.
+  const auto r = run("pil --set scenario.duration_s=0.2 --set supervisor.pushback_duty=0.7500000001");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("break the rule warn_duty < pushback_duty"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 TEST_F(Cli, PilReportJsonHasEveryFigureOfTheTableAndAVerdictPerBudget) {
   if (!have_target()) GTEST_SKIP() << "qemu-system-arm or the firmware image is missing";
   const std::string args = "pil --report --set scenario.duration_s=0.5";
@@ -89,7 +99,7 @@ TEST_F(Cli, PilReportJsonHasEveryFigureOfTheTableAndAVerdictPerBudget) {
       const auto a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
       cells.push_back(a == std::string::npos ? "" : c.substr(a, b - a + 1));
     }
-          rows[cells[0]] = cells;
+    rows[cells[0]] = cells;
   }
   ASSERT_TRUE(rows.count("control code (control*.cpp + libm)")) << text.out;
   EXPECT_EQ(rows["control code (control*.cpp + libm)"][1], std::to_string(flash));
