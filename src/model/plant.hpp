@@ -97,6 +97,11 @@ struct PlantAux {
 /// paper plant's, operation for operation.
 PlantState wip_derivative(const PlantState& x, const PlantInput& u, const WipParams& p,
                           PlantAux* aux = nullptr);
+/// rk4() of wip_derivative() over dt with the input held, `aux` (if given) from the last stage, as the
+/// closed loop steps: the four stages share what depends on the parameters alone and are compiled
+/// into one function. The same operations as rk4() of wip_derivative(), so the same bits.
+PlantState rk4_wip(const PlantState& x, const PlantInput& u, const WipParams& p, double dt,
+                   PlantAux* aux = nullptr);
 /// dx/dt of the cart-pole; pendulum from combined_pendulum(wip).
 PlantState cartpole_derivative(const PlantState& x, const PlantInput& u, const CartPoleParams& p,
                                const WipParams& wip, PlantAux* aux = nullptr);
