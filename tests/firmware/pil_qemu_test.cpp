@@ -252,14 +252,14 @@ TEST(Pil, TheSupervisorOnTheTargetLatchesANanBurstAndStopsTheMotor) {
 
 TEST(Pil, FaultsAtSpeedEndOnTheTargetAsOnTheHost) {
   REQUIRE_TARGET();
-  // Three of the at-speed cases, one per kind of ending: a degraded mode on one sensor (gyro), on
-  // the other (inclinometer), and a fault that only limits. `amlfc faults --pil` runs all of them.
+  // Two of the at-speed cases, one per kind of ending: a degraded mode (the gyro lost at 25 km/h,
+  // the controlled stop) and a fault that only limits (ridden through); 75 s of riding, about 50 s
+  // of PIL. `amlfc faults --pil` runs every one of them.
   std::vector<std::string> names;
   const auto all = sim::list_faults();
-  for (const char* n :
-       {"gyro_dropout_at_speed", "inclinometer_stuck_at_speed", "current_limit_halved_at_speed"})
+  for (const char* n : {"faults/gyro_dropout_at_speed", "faults/current_limit_halved_at_speed"})
     if (std::find(all.begin(), all.end(), n) != all.end()) names.push_back(n);
-  if (names.empty()) GTEST_SKIP() << "no *_at_speed fault scenarios in scenarios/faults/";
+  ASSERT_EQ(names.size(), 2u) << "the at-speed fault scenarios of scenarios/faults/";
   PilOptions o;
   o.qemu = options();
   const auto target = sim::run_faults(names, sim::ControllerKind::amlfc,

@@ -450,10 +450,10 @@ TEST(SupervisorParams, InvalidReasonNamesTheRuleTheSetBreaks) {
 TEST(SupervisorParams, InvalidReasonAgreesWithValidParamsFieldByField) {
   // Every field set to values around and past its bounds, one field at a time: invalid_reason says
   // nothing exactly when valid_params accepts (two writings of the same rules held together).
-  const float values[] = {-1e6f, -50.f,  -1.f, -0.f, 0.f,      1e-5f,     1e-4f, 0.01f, 0.1f,  0.5f,
-                          0.75f, 0.8f,   1.f,  1.5f, 2.f,      3.f,       4.2f,  4.3f,  5.f,   10.f,
-                          15.f,  20.f,   30.f, 40.f, 50.f,     60.f,      90.f,  100.f, 120.f, 200.f,
-                          250.f, 1000.f, 1e4f, 2e4f, INFINITY, -INFINITY, NAN};
+  const float values[] = {-1e6f, -50.f, -1.f,  -0.f,   0.f,  1e-5f, 1e-4f,    5e-4f,     1e-3f, 0.01f,
+                          0.1f,  0.5f,  0.75f, 0.8f,   1.f,  1.5f,  2.f,      3.f,       4.2f,  4.3f,
+                          5.f,   10.f,  15.f,  20.f,   30.f, 40.f,  50.f,     60.f,      90.f,  100.f,
+                          120.f, 200.f, 250.f, 1000.f, 1e4f, 2e4f,  INFINITY, -INFINITY, NAN};
   constexpr std::size_t kFields = [] {
     std::size_t n = 0;
     core::SupervisorParams<float> a{};

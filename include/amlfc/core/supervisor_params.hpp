@@ -281,7 +281,7 @@ template <typename T> constexpr const char* invalid_reason(const SupervisorParam
       {rate(p.stop_rate_dps), "stop_rate_dps in (0, 100]"},
       {in_open_low(p.stop_done_kmh, T(0), T(10)), "stop_done_kmh in (0, 10]"},
       {in(p.stop_hold_s, T(0), T(5)), "stop_hold_s in [0, 5]"},
-      {in(p.rate_track_s, T(0.01), T(1)), "rate_track_s in [0.01, 1]"},
+      {in(p.rate_track_s, T(0.001), T(1)), "rate_track_s in [0.001, 1]"},
       {in(p.bias_tau_s, T(0.1), T(1000)), "bias_tau_s in [0.1, 1000]"},
       {in_open_low(p.dead_reckon_s, T(0), T(120)), "dead_reckon_s in (0, 120]"},
       {in(p.half_pad_kmh, T(0), T(50)), "half_pad_kmh in [0, 50]"},
