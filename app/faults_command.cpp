@@ -23,15 +23,16 @@ void add_faults_command(CLI::App& root) {
       "faults",
       "Run the fault-injection scenarios (scenarios/faults/, built in; or the files given) behind the\n"
       "safety supervisor and print one row per fault: detected (and the reason), time from the\n"
-      "injection to the detection [ms], time until the motor was zeroed [ms], and the outcome\n"
-      "(recovered / safe_stop / fell) beside the one the file expects. With --pil the controller and\n"
+      "injection to the detection or the degraded mode [ms], the mode, time until the motor was\n"
+      "released [ms], the stopping distance [m] and the speed then [km/h], and the outcome\n"
+      "(recovered / controlled_stop / safe_stop / fell) beside the one the file expects. With --pil the "
+      "controller and\n"
       "its supervisor run on the firmware in QEMU (as `amlfc pil`), and the host only plays the vehicle.\n"
       "Exit codes: 0 every outcome as expected, 1 some not, 2 bad input.");
   cmd->add_option("scenarios", o->files,
                   "Scenario files with an [expect] section (default: the built-in faults)")
       ->type_name("FILE...");
-  cmd->add_option("--controller", o->controller, controller_help())
-      ->capture_default_str();
+  cmd->add_option("--controller", o->controller, controller_help())->capture_default_str();
   cmd->add_flag("--json", o->json,
                 "Print {\"controller\": ..., \"faults\": [{...}, ...]} instead of the table");
   cmd->add_flag("--pil", o->pil,
