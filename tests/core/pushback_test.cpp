@@ -132,6 +132,11 @@ TEST(Pushback, WithoutAVoltageOrTemperatureReadingThoseLimitsStayIdle) {
     ASSERT_EQ(o.pushback_reason, Reason::none);
     ASSERT_EQ(o.warning, Reason::none);
   }
+  // The missing readings left nothing behind: the first real low voltage still engages its limit
+  // (a NaN let into the voltage filter would hold it at NaN, and every comparison false, for good).
+  r.p.lv_filter_s = 0;
+  r.in.battery_v = 20 * 2.9;
+  EXPECT_EQ(r.step().pushback_reason, Reason::low_voltage);
 }
 
 TEST(Pushback, ThePerCellLimitsCountTheConfiguredCells) {
