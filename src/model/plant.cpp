@@ -93,6 +93,17 @@ Pendulum combined_pendulum(const WipParams& p) {
 
 namespace {
 
+// One sin/cos pair. glibc's sincos gives the same bits as its sin and cos in one call; elsewhere
+// (and for compilers without GCC's builtin, such as clang) the two calls serve.
+inline void sin_cos(double x, double* s, double* c) {
+#if defined(__GLIBC__)
+  ::sincos(x, s, c);
+#else
+  *s = std::sin(x);
+  *c = std::cos(x);
+#endif
+}
+
 struct MotorOutput {
   double current_a;
   double torque_nm; // at the wheel, on the wheel (the body gets -torque_nm)
@@ -171,7 +182,7 @@ PlantState solve(const PlantState& x, const MassMatrix& mm, double r1, double r2
   if (graded)
     s = std::sin(x.theta_rad);
   else
-    __builtin_sincos(x.theta_rad, &s, &c);
+    sin_cos(x.theta_rad, &s, &c);
 
   double omega_rel_rps = x.v_mps / r - x.omega_rps; // omega_rel = y'/r - theta'
   // The stator turns with the platform, at psi' - phi' (docs/RIDING.md): the lean adds phi'.
@@ -211,7 +222,7 @@ PlantState solve(const PlantState& x, const MassMatrix& mm, double r1, double r2
     // l_r cos(psi + alpha) about the axle), rolling resistance and the sway force along the road.
     const double m_tot = p.wheel_mass_kg + pen.mass_kg;
     double sa = s, ca = c;
-    if (graded) __builtin_sincos(x.theta_rad + u.road.grade_rad, &sa, &ca);
+    if (graded) sin_cos(x.theta_rad + u.road.grade_rad, &sa, &ca);
     drag_n = drag_force_n(u.road, x.v_mps);
     rolling_n = rolling_force_n(u.road, x.v_mps, m_tot, p.gravity_mps2);
     grade_n = grade_force_n(u.road, m_tot, p.gravity_mps2);
