@@ -1,6 +1,6 @@
 // The pushback family and the warnings (include/amlfc/core/pushback.hpp, docs/SUPERVISOR.md): each
 // modifier against its threshold, ramp and sign worked out by hand, the largest one winning, the
-// warnings before the pushbacks, the low-voltage filter and release.
+// warnings before the pushbacks and their hold time, the low-voltage filter and release.
 #include "amlfc/core/pushback.hpp"
 
 #include <gtest/gtest.h>
@@ -93,6 +93,35 @@ TEST(Pushback, TheWarningComesBeforeThePushbackAsTheSpeedRises) {
   }
   EXPECT_NEAR(warned_at, r.p.warn_speed_kmh, 0.01);
   EXPECT_NEAR(pushed_at, r.p.speed_kmh, 0.01);
+}
+
+TEST(Pushback, AWarningSoundsForItsHoldAfterItsCauseAndAChatteringCauseGivesOneWarning) {
+  // The speed crosses the warning level for one step in every four (a cause that chatters at
+  // 50 Hz): with the hold the warning sounds from the first crossing on, without a gap; without the
+  // hold it sounds in exactly the steps of the crossings.
+  for (const double hold_s : {0.5, 0.0}) {
+    Rig<double> r = riding(30);
+    r.p.warn_hold_s = hold_s;
+    int starts = 0, on_steps = 0;
+    Reason last = Reason::none;
+    for (int k = 0; k < 400; ++k) {
+      r.in.speed_kmh = k % 4 == 0 ? r.p.warn_speed_kmh + 0.5 : r.p.warn_speed_kmh - 0.5;
+      const auto o = r.step();
+      if (o.warning != Reason::none && last == Reason::none) ++starts;
+      on_steps += o.warning != Reason::none;
+      last = o.warning;
+    }
+    EXPECT_EQ(starts, hold_s > 0 ? 1 : 100) << hold_s;
+    EXPECT_EQ(on_steps, hold_s > 0 ? 400 : 100) << hold_s;
+  }
+  // After the cause goes away the warning lasts hold / Ts steps more, with its reason, then stops.
+  Rig<double> r = riding(30);
+  r.in.speed_kmh = r.p.warn_speed_kmh + 1;
+  ASSERT_EQ(r.step().warning, Reason::speed);
+  r.in.speed_kmh = 30;
+  const int hold_steps = static_cast<int>(std::lround(r.p.warn_hold_s / kTs));
+  for (int k = 1; k <= hold_steps; ++k) ASSERT_EQ(r.step().warning, Reason::speed) << k;
+  EXPECT_EQ(r.step().warning, Reason::none);
 }
 
 TEST(Pushback, AShortSagUnderLoadPassesTheLowVoltageFilter) {

@@ -146,8 +146,8 @@ TEST(Frame, TheSupervisorFrameCarriesEveryThresholdAndTheTelemetryItsState) {
     EXPECT_EQ(got, sent) << "field " << fields;
     ++fields;
   });
-  EXPECT_EQ(fields, 51); // every field of core::SupervisorParams
-  EXPECT_EQ(sizeof(core::SupervisorParams<float>), 51 * sizeof(float)); // none left out of the list
+  EXPECT_EQ(fields, 52); // every field of core::SupervisorParams
+  EXPECT_EQ(sizeof(core::SupervisorParams<float>), 52 * sizeof(float)); // none left out of the list
 
   TelemetryMsg t{};
   t.safety = static_cast<std::uint8_t>(core::SafetyState::fault);
@@ -337,7 +337,7 @@ TEST(Protocol, EveryTypeHasOneLengthThatFitsTheLengthByte) {
     EXPECT_LE(n, static_cast<int>(kMaxPayload)) << type;
   }
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::sample)), 37);             // 2+2+1 + 8 floats
-  EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::supervisor)), 2 + 50 * 4); // u16 + floats
+  EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::supervisor)), 2 + 51 * 4); // u16 + floats
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::lqg_block)), 109);
   EXPECT_EQ(payload_length(0x7F), -1);
 }

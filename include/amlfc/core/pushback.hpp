@@ -83,6 +83,25 @@ inline Pushback<T> modifiers(const SupervisorParams<T>& p, SupervisorState<T>& s
   return pb;
 }
 
+/// The warning of this step: the one raised now, else the last one while warn_hold_s has not run
+/// out since its cause went away (a raised warning restarts the hold).
+template <typename T>
+inline Reason held_warning(const SupervisorParams<T>& p, SupervisorState<T>& s, Reason now, T dt) {
+  if (now != Reason::none) {
+    s.warned = now;
+    s.warn_left_s = p.warn_hold_s;
+    return now;
+  }
+  // Held while the time left covers this step, to within half a step (as the hold times of
+  // supervisor_params.hpp): a hold of n steps sounds n steps more.
+  if (s.warned == Reason::none || !(s.warn_left_s > dt / T(2))) {
+    s.warned = Reason::none;
+    return Reason::none;
+  }
+  s.warn_left_s -= dt;
+  return s.warned;
+}
+
 /// The offset's step toward the target: at most rate_dps dt away from 0, release_dps dt toward it;
 /// a step that would cross 0 stops at 0 first.
 template <typename T> inline T ramp_offset(T o, T target, T rate_dps, T release_dps, T dt) {

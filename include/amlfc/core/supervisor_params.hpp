@@ -184,6 +184,9 @@ template <typename T> struct SupervisorParams {
   T half_pad_hold_s = T(0.5);       // [s] [0, 5]
   T quickstop_kmh = T(1);           // [km/h] below this ... [0, 10], 0: no quick stop
   T quickstop_deg = T(25);          // [deg] ... |theta| above this stops at once; (0, 90]
+  // The warning (the buzz): once raised it sounds at least this long after its cause is gone, so a
+  // limit crossed and left many times a second gives one warning, not a rattle; [0, 5], 0: as it is
+  T warn_hold_s = T(0.5); // [s]
   friend constexpr bool operator==(const SupervisorParams&, const SupervisorParams&) = default;
 };
 
@@ -216,7 +219,8 @@ template <typename T> inline bool valid_params(const SupervisorParams<T>& p) {
          in(p.stop_hold_s, T(0), T(5)) && in(p.rate_track_s, T(0.001), T(1)) &&
          in(p.bias_tau_s, T(0.1), T(1000)) && in_open_low(p.dead_reckon_s, T(0), T(120)) &&
          in(p.half_pad_kmh, T(0), T(50)) && in(p.half_pad_hold_s, T(0), T(5)) &&
-         in(p.quickstop_kmh, T(0), T(10)) && in_open_low(p.quickstop_deg, T(0), T(90));
+         in(p.quickstop_kmh, T(0), T(10)) && in_open_low(p.quickstop_deg, T(0), T(90)) &&
+         in(p.warn_hold_s, T(0), T(5));
 }
 
 /// The first rule of valid_params() that `p` breaks, as the field and what it must be ("warn_duty <
@@ -288,6 +292,7 @@ template <typename T> constexpr const char* invalid_reason(const SupervisorParam
       {in(p.half_pad_hold_s, T(0), T(5)), "half_pad_hold_s in [0, 5]"},
       {in(p.quickstop_kmh, T(0), T(10)), "quickstop_kmh in [0, 10]"},
       {in_open_low(p.quickstop_deg, T(0), T(90)), "quickstop_deg in (0, 90]"},
+      {in(p.warn_hold_s, T(0), T(5)), "warn_hold_s in [0, 5]"},
   };
   for (const Rule& r : rules)
     if (!r.ok) return r.name;
@@ -349,6 +354,7 @@ template <typename A, typename B, typename F> constexpr void for_each_param(A& a
   f(a.half_pad_hold_s, b.half_pad_hold_s);
   f(a.quickstop_kmh, b.quickstop_kmh);
   f(a.quickstop_deg, b.quickstop_deg);
+  f(a.warn_hold_s, b.warn_hold_s);
 }
 
 /// The same thresholds in another precision (the host's double scenario to the target's float).

@@ -39,7 +39,8 @@ inline constexpr std::uint8_t kSync1 = 0x5A;
 /// 4: the pushback family, warnings, reasons and degraded modes: the thresholds travel in their own
 /// frame (SupervisorMsg), the samples carry speed, battery, temperature and the half footpad, the
 /// telemetry the warning, the pushback's reason and the mode.
-inline constexpr std::uint8_t kVersion = 4;
+/// 5: the warning's hold time (SupervisorParams::warn_hold_s) ends SupervisorMsg.
+inline constexpr std::uint8_t kVersion = 5;
 inline constexpr std::size_t kHeaderBytes = 7; // sync0 sync1 version type length seq(2)
 inline constexpr std::size_t kCrcBytes = 2;
 
