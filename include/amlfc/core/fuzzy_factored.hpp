@@ -112,7 +112,7 @@ inline ControlOutput<T> evaluate_factored(const FactoredSystem<T, NE, NDE>& f, T
 }
 
 /// U on Algorithm 3's active cell, as evaluate(..., Path::active_cell) computes it: the two sets
-/// of each input that bracket it, 4 exponentials (exp_n sees n = 4), 4 products.
+/// of each input that bracket it, 2 exponentials (exp_n sees n = 2), 4 products.
 template <typename T, std::size_t NE, std::size_t NDE, typename ExpN = ScalarExp<T>>
 inline ControlOutput<T> evaluate_factored_cell(const FactoredSystem<T, NE, NDE>& f, T e_deg, T de_dps,
                                                ExpN exp_n = {}) {
@@ -124,12 +124,16 @@ inline ControlOutput<T> evaluate_factored_cell(const FactoredSystem<T, NE, NDE>&
   };
   if (!f.factored) return slow();
   const std::size_t r = detail::bracket(f.sys.e, e), c = detail::bracket(f.sys.de, de);
-  alignas(32) T x[4] = {detail::log_membership(f.sys.e, r, e), detail::log_membership(f.sys.e, r + 1, e),
-                        detail::log_membership(f.sys.de, c, de), detail::log_membership(f.sys.de, c + 1, de)};
-  const T max_e = x[0] > x[1] ? x[0] : x[1], max_d = x[2] > x[3] ? x[2] : x[3];
-  x[0] -= max_e, x[1] -= max_e, x[2] -= max_d, x[3] -= max_d;
-  exp_n(static_cast<T*>(x), 4);
-  const T g0 = f.a[r] * x[0], g1 = f.a[r + 1] * x[1], h0 = f.b[c] * x[2], h1 = f.b[c + 1] * x[3];
+  const T le0 = detail::log_membership(f.sys.e, r, e), le1 = detail::log_membership(f.sys.e, r + 1, e);
+  const T ld0 = detail::log_membership(f.sys.de, c, de), ld1 = detail::log_membership(f.sys.de, c + 1, de);
+  // Shifted by its pair's larger exponent, the stronger set of each pair is exp(0) = 1 exactly: only
+  // the weaker one needs an exponential, two in all, and U keeps its bits. (A NaN or -inf exponent
+  // still makes a NaN that sends the evaluation to the slow path, as the shift of both would.)
+  const bool e_first = le0 > le1, d_first = ld0 > ld1;
+  alignas(32) T x[2] = {e_first ? le1 - le0 : le0 - le1, d_first ? ld1 - ld0 : ld0 - ld1};
+  exp_n(static_cast<T*>(x), 2);
+  const T g0 = f.a[r] * (e_first ? T(1) : x[0]), g1 = f.a[r + 1] * (e_first ? x[0] : T(1));
+  const T h0 = f.b[c] * (d_first ? T(1) : x[1]), h1 = f.b[c + 1] * (d_first ? x[1] : T(1));
   const auto& o = f.sys.out;
   const T num = g0 * (o[r][c] * h0 + o[r][c + 1] * h1) + g1 * (o[r + 1][c] * h0 + o[r + 1][c + 1] * h1);
   const T sum = (g0 + g1) * (h0 + h1);
