@@ -45,7 +45,10 @@ TEST_F(Cli, SweepOf200RowsGivesTheGoldenBytes) {
 
 /// The processor-in-the-loop run of each controller on balance. What the image itself measures
 /// (wall time, stack high-water mark, instructions per step) is no result of the run and is left
-/// out; the budget tests of tests/firmware/ hold those.
+/// out; the budget tests of tests/firmware/ hold those. So are the link's frame counters: on a
+/// loaded machine a reply may miss its timeout and be asked for again (a resend, a replay on the
+/// target, one frame more each way) with every result the same; tests/link/ and
+/// tests/firmware/ check the link.
 class PilGolden : public Cli, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(PilGolden, RunGivesTheGoldenResults) {
@@ -55,8 +58,11 @@ TEST_P(PilGolden, RunGivesTheGoldenResults) {
   const auto r = run("pil --json --controller " + controller);
   ASSERT_EQ(r.code, 0) << r.err;
   auto strip = [](nlohmann::json j) {
-    for (const char* k : {"wall_s", "instructions_per_step", "controller_instructions_per_step"}) j["pil"].erase(k);
-    j["pil"]["target"].erase("stack_used_bytes");
+    for (const char* k : {"wall_s", "instructions_per_step", "controller_instructions_per_step", "host"})
+      j["pil"].erase(k);
+    for (const char* k : {"stack_used_bytes", "bad_crc", "bad_header", "frames_ok", "lost", "replays",
+                          "skipped_bytes", "stale", "timeouts"})
+      j["pil"]["target"].erase(k);
     return j;
   };
   const auto want = strip(nlohmann::json::parse(slurp(kGolden / ("pil_" + controller + ".json"))));

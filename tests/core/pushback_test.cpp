@@ -124,6 +124,44 @@ TEST(Pushback, AWarningSoundsForItsHoldAfterItsCauseAndAChatteringCauseGivesOneW
   EXPECT_EQ(r.step().warning, Reason::none);
 }
 
+TEST(Pushback, AHeldHigherWarningIsNotInterruptedByALowerOneThatHoldsSteadily) {
+  // A steady low-voltage warning (3.05 V per cell: between lv_cell_v and warn_lv_cell_v) under a
+  // duty warning that chatters one step in four: the warning stays "duty" without a flip while the
+  // chatter lasts, and gives way to "low_voltage" exactly one hold after the last duty crossing.
+  Rig<double> r = riding(20);
+  r.p.lv_filter_s = 0;
+  r.in.battery_v = 20 * 3.05;
+  ASSERT_EQ(r.step().warning, Reason::low_voltage);
+  int flips = 0;
+  Reason last = Reason::duty;
+  for (int k = 0; k < 400; ++k) {
+    r.in.duty = k % 4 == 0 ? r.p.warn_duty + 0.02 : 0.1;
+    const auto o = r.step();
+    if (k == 0) {
+      ASSERT_EQ(o.warning, Reason::duty);
+    }
+    flips += o.warning != last;
+    last = o.warning;
+  }
+  EXPECT_EQ(flips, 0);
+  // The last crossing was at k = 396, 3 steps before the end: the hold has 100 - 3 steps left.
+  r.in.duty = 0.1;
+  const int hold_steps = static_cast<int>(std::lround(r.p.warn_hold_s / kTs));
+  for (int k = 4; k <= hold_steps; ++k) ASSERT_EQ(r.step().warning, Reason::duty) << k;
+  EXPECT_EQ(r.step().warning, Reason::low_voltage);
+}
+
+TEST(Pushback, AWarningIsNotCarriedPastADisengageIntoTheNextRide) {
+  Rig<double> r = riding(30);
+  r.in.speed_kmh = r.p.warn_speed_kmh + 1;
+  ASSERT_EQ(r.step().warning, Reason::speed);
+  r.in.enable = false; // disarmed: the whole state is reset, the hold with it
+  EXPECT_EQ(r.step().warning, Reason::none);
+  r.in = Rig<double>{}.in; // armed again, at a walk, nothing near a limit
+  r.engage();
+  EXPECT_EQ(r.step().warning, Reason::none);
+}
+
 TEST(Pushback, AShortSagUnderLoadPassesTheLowVoltageFilter) {
   // 2 s filter: a sag to 2.8 V per cell for 0.5 s from 3.2 V lowers the filtered voltage to
   // 3.2 - 0.4 (1 - exp(-0.5 / 2)) = 3.11 V (to the discretisation), above 3.0.
@@ -172,6 +210,7 @@ TEST(Pushback, ThePerCellLimitsCountTheConfiguredCells) {
   Rig<double> r = riding(25);
   r.p.cells = 10;
   r.p.lv_filter_s = 0;
+  r.p.warn_hold_s = 0; // the warning of each step as it is (the hold would keep low_voltage)
   r.in.battery_v = 10 * 2.95;
   EXPECT_EQ(r.step().pushback_reason, Reason::low_voltage);
   r.in.battery_v = 10 * 4.28; // between the high warning and the high limit

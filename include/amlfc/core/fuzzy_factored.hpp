@@ -127,8 +127,9 @@ inline ControlOutput<T> evaluate_factored_cell(const FactoredSystem<T, NE, NDE>&
   const T le0 = detail::log_membership(f.sys.e, r, e), le1 = detail::log_membership(f.sys.e, r + 1, e);
   const T ld0 = detail::log_membership(f.sys.de, c, de), ld1 = detail::log_membership(f.sys.de, c + 1, de);
   // Shifted by its pair's larger exponent, the stronger set of each pair is exp(0) = 1 exactly: only
-  // the weaker one needs an exponential, two in all, and U keeps its bits. (A NaN or -inf exponent
-  // still makes a NaN that sends the evaluation to the slow path, as the shift of both would.)
+  // the weaker one needs an exponential, two in all, and U keeps its bits. (A NaN exponent, or a
+  // pair whose larger one is -inf, still sends the evaluation to the slow path, as the shift of
+  // both did; a single -inf still weighs its set 0.)
   const bool e_first = le0 > le1, d_first = ld0 > ld1;
   alignas(32) T x[2] = {e_first ? le1 - le0 : le0 - le1, d_first ? ld1 - ld0 : ld0 - ld1};
   exp_n(static_cast<T*>(x), 2);

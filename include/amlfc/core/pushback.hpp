@@ -5,6 +5,7 @@
 /// Freestanding; used by supervisor.hpp.
 
 #include <cmath>
+#include <cstdint>
 
 #include "amlfc/core/supervisor_monitor.hpp"
 
@@ -15,7 +16,8 @@ template <typename T> struct Pushback {
   T target_deg = T(0);          // [deg] where the offset heads (signed)
   T rate_dps = T(0);            // [deg/s] its ramp away from 0
   Reason reason = Reason::none; // the modifier that set the target
-  Reason warning = Reason::none;
+  Reason warning = Reason::none; // the first near reason, in modifiers()' order
+  std::uint8_t near = 0;         // every near reason: bit r - 1 for Reason r
   bool duty_over = false; // |duty| above pushback_duty (SupervisorOutput::pushback)
 };
 
@@ -34,7 +36,9 @@ template <typename T> inline void offer(Pushback<T>& pb, bool active, T dir, T d
 }
 
 template <typename T> inline void warn(Pushback<T>& pb, bool near, Reason why) {
-  if (near && pb.warning == Reason::none) pb.warning = why;
+  if (!near) return;
+  if (pb.warning == Reason::none) pb.warning = why;
+  pb.near = static_cast<std::uint8_t>(pb.near | (1u << (static_cast<unsigned>(why) - 1u)));
 }
 
 /// The modifiers of one RUNNING step. `watched` is the duty the duty limit judges (the command, or
@@ -83,23 +87,39 @@ inline Pushback<T> modifiers(const SupervisorParams<T>& p, SupervisorState<T>& s
   return pb;
 }
 
-/// The warning of this step: the one raised now, else the last one while warn_hold_s has not run
-/// out since its cause went away (a raised warning restarts the hold).
+/// The warning of this step. Each reason sounds while its cause is near and for warn_hold_s after
+/// (its own hold, restarted by every step it is near); the warning is the first sounding reason
+/// in modifiers()' order. So a chattering duty warning over a steady low-voltage one stays "duty"
+/// instead of flipping between the two, and "low_voltage" follows without a gap when the duty's
+/// hold runs out. With warn_hold_s = 0 it is the first near reason, as modifiers() found it.
 template <typename T>
-inline Reason held_warning(const SupervisorParams<T>& p, SupervisorState<T>& s, Reason now, T dt) {
-  if (now != Reason::none) {
-    s.warned = now;
-    s.warn_left_s = p.warn_hold_s;
-    return now;
+inline Reason held_warning(const SupervisorParams<T>& p, SupervisorState<T>& s, std::uint8_t near, T dt) {
+  // Only the reasons near now or still sounding are looked at: in most steps none is, and the
+  // step's instruction budget on the target pays for this only when a warning sounds.
+  const unsigned active = near | s.warn_sounding;
+  if (active == 0) return Reason::none;
+  Reason out = Reason::none;
+  unsigned sounding = 0;
+  const T half_step = dt / T(2);
+  for (unsigned k = 0; k < kWarningReasons; ++k) {
+    const unsigned bit = 1u << k;
+    if (!(active & bit)) continue;
+    // Held while the time left covers this step, to within half a step (as the hold times of
+    // supervisor_params.hpp): a hold of n steps sounds n steps more.
+    T& left = s.warn_left_s[k];
+    if (near & bit) {
+      left = p.warn_hold_s;
+    } else if (left > half_step) {
+      left -= dt;
+    } else {
+      left = T(0);
+      continue;
+    }
+    sounding |= bit;
+    if (out == Reason::none) out = static_cast<Reason>(k + 1);
   }
-  // Held while the time left covers this step, to within half a step (as the hold times of
-  // supervisor_params.hpp): a hold of n steps sounds n steps more.
-  if (s.warned == Reason::none || !(s.warn_left_s > dt / T(2))) {
-    s.warned = Reason::none;
-    return Reason::none;
-  }
-  s.warn_left_s -= dt;
-  return s.warned;
+  s.warn_sounding = static_cast<std::uint8_t>(sounding);
+  return out;
 }
 
 /// The offset's step toward the target: at most rate_dps dt away from 0, release_dps dt toward it;

@@ -285,7 +285,7 @@ inline SupervisorOutput<T> step(const SupervisorParams<T>& p, SupervisorState<T>
   out.state = s.state;
   out.pushback = pb.duty_over;
   out.pushback_reason = pb.reason;
-  out.warning = d::held_warning(p, s, pb.warning, dt);
+  out.warning = d::held_warning(p, s, pb.near, dt);
   out.mode = s.mode;
   out.mode_fault = s.mode_fault;
   return out;

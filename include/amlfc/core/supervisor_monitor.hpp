@@ -55,8 +55,8 @@ template <typename T> struct SupervisorState {
   bool lv_on = false;             // the low-voltage pushback holds (until lv_cell_v + lv_release_v)
   T lv_cell_v = T(0);             // [V] the filtered voltage per cell (seeded by the first reading)
   bool lv_seeded = false;
-  Reason warned = Reason::none; // the warning last raised, and how long it still sounds
-  T warn_left_s = T(0);         // [s]
+  T warn_left_s[kWarningReasons] = {}; // [s] how long each reason's warning still sounds (Reason r at r - 1)
+  std::uint8_t warn_sounding = 0;      // bit r - 1: Reason r's warning sounds
   // Monitors (READY and RUNNING)
   bool seeded = false;     // the estimate and the previous readings hold a sample
   T estimate_deg = T(0);   // [deg] complementary estimate of theta

@@ -47,6 +47,9 @@ enum class Reason : std::uint8_t {
   high_voltage, // near its upper limit (regeneration into a full pack)
   motor_temp,   // the motor winding near its temperature limit
 };
+/// The reasons a warning can have (all but none).
+inline constexpr unsigned kWarningReasons = 6;
+static_assert(static_cast<unsigned>(Reason::motor_temp) == kWarningReasons, "a new Reason goes before this");
 
 /// How RUNNING balances. Every mode but normal stops the vehicle with the stop pushback and then
 /// takes the motor away (docs/SUPERVISOR.md, "Degraded modes").
