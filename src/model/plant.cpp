@@ -93,8 +93,9 @@ Pendulum combined_pendulum(const WipParams& p) {
 
 namespace {
 
-// One sin/cos pair. glibc's sincos gives the same bits as its sin and cos in one call; elsewhere
-// (and for compilers without GCC's builtin, such as clang) the two calls serve.
+// One sin/cos pair. glibc's sincos gives the same bits as its sin and cos in one call, with any
+// compiler (GCC's __builtin_sincos is not in older clang, which builds the fuzzers); without glibc
+// the two calls serve.
 inline void sin_cos(double x, double* s, double* c) {
 #if defined(__GLIBC__)
   ::sincos(x, s, c);

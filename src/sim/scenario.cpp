@@ -136,7 +136,7 @@ constexpr Field<Sup> kSupervisorFields[] = {
     {"half_pad_hold_s", &Sup::half_pad_hold_s, 0, 5, "s", "for this long"},
     {"quickstop_kmh", &Sup::quickstop_kmh, 0, 10, "km/h", "below this ... (0: no quick stop)"},
     {"quickstop_deg", &Sup::quickstop_deg, 1e-3, 90, "deg", "... |theta| above this stops at once"},
-    {"warn_hold_s", &Sup::warn_hold_s, 0, 5, "s", "a warning sounds at least this long after its cause"},
+    {"warn_hold_s", &Sup::warn_hold_s, 0, 5, "s", "a warning sounds this long after its cause"},
 };
 
 /// The supervisor's thresholds that must be ordered (docs/SUPERVISOR.md): each warning before its

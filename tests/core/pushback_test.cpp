@@ -23,6 +23,9 @@ Rig<double> riding(double kmh) {
   return r;
 }
 
+/// The steps a warning sounds after its cause has gone.
+int hold_steps(const SupervisorParams<double>& p) { return static_cast<int>(std::lround(p.warn_hold_s / kTs)); }
+
 TEST(Pushback, EachModifierRaisesTheNoseAgainstTheTravelAtItsRampAboveItsThreshold) {
   struct Case {
     const char* name;
@@ -119,8 +122,7 @@ TEST(Pushback, AWarningSoundsForItsHoldAfterItsCauseAndAChatteringCauseGivesOneW
   r.in.speed_kmh = r.p.warn_speed_kmh + 1;
   ASSERT_EQ(r.step().warning, Reason::speed);
   r.in.speed_kmh = 30;
-  const int hold_steps = static_cast<int>(std::lround(r.p.warn_hold_s / kTs));
-  for (int k = 1; k <= hold_steps; ++k) ASSERT_EQ(r.step().warning, Reason::speed) << k;
+  for (int k = 1; k <= hold_steps(r.p); ++k) ASSERT_EQ(r.step().warning, Reason::speed) << k;
   EXPECT_EQ(r.step().warning, Reason::none);
 }
 
@@ -146,8 +148,7 @@ TEST(Pushback, AHeldHigherWarningIsNotInterruptedByALowerOneThatHoldsSteadily) {
   EXPECT_EQ(flips, 0);
   // The last crossing was at k = 396, 3 steps before the end: the hold has 100 - 3 steps left.
   r.in.duty = 0.1;
-  const int hold_steps = static_cast<int>(std::lround(r.p.warn_hold_s / kTs));
-  for (int k = 4; k <= hold_steps; ++k) ASSERT_EQ(r.step().warning, Reason::duty) << k;
+  for (int k = 4; k <= hold_steps(r.p); ++k) ASSERT_EQ(r.step().warning, Reason::duty) << k;
   EXPECT_EQ(r.step().warning, Reason::low_voltage);
 }
 

@@ -16,8 +16,7 @@ template <typename T> struct Pushback {
   T target_deg = T(0);          // [deg] where the offset heads (signed)
   T rate_dps = T(0);            // [deg/s] its ramp away from 0
   Reason reason = Reason::none; // the modifier that set the target
-  Reason warning = Reason::none; // the first near reason, in modifiers()' order
-  std::uint8_t near = 0;         // every near reason: bit r - 1 for Reason r
+  std::uint8_t near = 0;        // every reason whose warning level holds: bit r - 1 for Reason r
   bool duty_over = false; // |duty| above pushback_duty (SupervisorOutput::pushback)
 };
 
@@ -36,9 +35,7 @@ template <typename T> inline void offer(Pushback<T>& pb, bool active, T dir, T d
 }
 
 template <typename T> inline void warn(Pushback<T>& pb, bool near, Reason why) {
-  if (!near) return;
-  if (pb.warning == Reason::none) pb.warning = why;
-  pb.near = static_cast<std::uint8_t>(pb.near | (1u << (static_cast<unsigned>(why) - 1u)));
+  if (near) pb.near = static_cast<std::uint8_t>(pb.near | (1u << (static_cast<unsigned>(why) - 1u)));
 }
 
 /// The modifiers of one RUNNING step. `watched` is the duty the duty limit judges (the command, or
@@ -91,7 +88,7 @@ inline Pushback<T> modifiers(const SupervisorParams<T>& p, SupervisorState<T>& s
 /// (its own hold, restarted by every step it is near); the warning is the first sounding reason
 /// in modifiers()' order. So a chattering duty warning over a steady low-voltage one stays "duty"
 /// instead of flipping between the two, and "low_voltage" follows without a gap when the duty's
-/// hold runs out. With warn_hold_s = 0 it is the first near reason, as modifiers() found it.
+/// hold runs out. With warn_hold_s = 0 it is the first near reason.
 template <typename T>
 inline Reason held_warning(const SupervisorParams<T>& p, SupervisorState<T>& s, std::uint8_t near, T dt) {
   // Only the reasons near now or still sounding are looked at: in most steps none is, and the

@@ -187,8 +187,9 @@ template <typename T> struct SupervisorParams {
   T half_pad_hold_s = T(0.5);       // [s] [0, 5]
   T quickstop_kmh = T(1);           // [km/h] below this ... [0, 10], 0: no quick stop
   T quickstop_deg = T(25);          // [deg] ... |theta| above this stops at once; (0, 90]
-  // The warning (the buzz): once raised it sounds at least this long after its cause is gone, so a
-  // limit crossed and left many times a second gives one warning, not a rattle; [0, 5], 0: as it is
+  // The warning (the buzz): each reason sounds this long (to within half a step) after its cause
+  // is gone, so a limit crossed and left many times a second gives one warning, not a rattle;
+  // [0, 5], 0: as it is
   T warn_hold_s = T(0.5); // [s]
   friend constexpr bool operator==(const SupervisorParams&, const SupervisorParams&) = default;
 };
