@@ -55,6 +55,14 @@ foreach(src ${AMLFC_TEST_SOURCES})
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# On a machine whose C math library rounds otherwise, the golden byte checks stand down instead of
+# failing: glibc's code for a CPU without FMA, chosen by its tunable, is such a library
+# (tests/app/math_fingerprint.hpp). Where the CPU has no FMA the checks stand down anyway.
+add_test(NAME app_golden_test.StandsDownOnAMathLibraryThatRoundsOtherwise
+  COMMAND app_golden_test --gtest_filter=Cli.FaultInjectionGivesTheGoldenBytes)
+set_tests_properties(app_golden_test.StandsDownOnAMathLibraryThatRoundsOtherwise PROPERTIES
+  ENVIRONMENT "GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA" PASS_REGULAR_EXPRESSION "\\[  SKIPPED \\] 1 test")
+
 # The core headers compile for the Cortex-M4F target, freestanding (docs/FIRMWARE.md).
 find_program(ARM_GXX arm-none-eabi-g++)
 if(ARM_GXX)

@@ -1,7 +1,8 @@
 // The command line's results against files it wrote before a change (tests/data/golden/): the
 // restructurings of the control chain, the runner and the sweep change no result. Each file was
 // written by the command named in its test; a deliberate change of results rewrites it, and the
-// commit says why.
+// commit says why. The bytes are those of the C math library the files were written with: on a
+// machine whose library rounds otherwise, the three byte checks stand down (math_fingerprint.hpp).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_support.hpp"
+#include "app/math_fingerprint.hpp"
 #include "pil/link_client.hpp"
 
 using amlfc::test::Cli;
@@ -18,23 +20,47 @@ namespace {
 
 const fs::path kGolden = fs::path(AMLFC_TEST_DATA_DIR) / "golden";
 
+/// Empty when this machine's math library is the golden files' one, else why the bytes cannot be
+/// compared. A new fingerprint goes into math_fingerprint.txt only with golden files written by
+/// the same library, in the same commit.
+std::string other_math_library() {
+  std::string want = slurp(kGolden / "math_fingerprint.txt");
+  while (!want.empty() && (want.back() == '\n' || want.back() == '\r')) want.pop_back();
+  const std::string got = amlfc::test::to_hex(amlfc::test::math_fingerprint());
+  if (got == want) return "";
+  return "this machine's C math library rounds otherwise than the one tests/data/golden/ was written with "
+         "(fingerprint " +
+         got + ", the files' " + want +
+         "; glibc takes other code on a CPU without FMA): "
+         "a run that crosses a threshold turns a last-bit difference into another result, so its bytes "
+         "are not comparable here (docs/SIMULATOR.md)";
+}
+
+#define SKIP_ON_ANOTHER_MATH_LIBRARY()                                                                       \
+  if (const std::string why = other_math_library(); !why.empty()) GTEST_SKIP() << why
+
 TEST_F(Cli, CompareOfEightSeedsGivesTheGoldenBytes) {
+  SKIP_ON_ANOTHER_MATH_LIBRARY();
   const auto r = run("compare --seeds 8 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, slurp(kGolden / "compare_seeds8.json"));
 }
 
 TEST_F(Cli, FaultInjectionGivesTheGoldenBytes) {
+  SKIP_ON_ANOTHER_MATH_LIBRARY();
   const auto r = run("faults --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, slurp(kGolden / "faults.json"));
 }
 
 TEST_F(Cli, SweepOf200RowsGivesTheGoldenBytes) {
+  SKIP_ON_ANOTHER_MATH_LIBRARY();
   const fs::path raw = dir_ / "raw.jsonl", merged = dir_ / "merged.jsonl";
-  const auto r = run("sweep --scenario balance --controllers amlfc,fuzzy,pid,pid-tuned,afsmc,lqg --samples 200 "
-                     "--seed 3 --vary vehicle.rider_mass_kg=50:150 --vary initial.theta_deg=-3:3 --threads 2 "
-                     "--quiet --out '" + raw.string() + "'");
+  const auto r =
+      run("sweep --scenario balance --controllers amlfc,fuzzy,pid,pid-tuned,afsmc,lqg --samples 200 "
+          "--seed 3 --vary vehicle.rider_mass_kg=50:150 --vary initial.theta_deg=-3:3 --threads 2 "
+          "--quiet --out '" +
+          raw.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_EQ(run("sweep merge '" + merged.string() + "' '" + raw.string() + "'").code, 0);
   EXPECT_EQ(slurp(merged), slurp(kGolden / "sweep_200.jsonl"));
