@@ -33,10 +33,21 @@ BENCHMARK(BM_evaluate<float, core::Path::full_grid>)->Name("BM_evaluate_full_gri
 BENCHMARK(BM_evaluate<double, core::Path::active_cell>)->Name("BM_evaluate_active_cell<double>");
 BENCHMARK(BM_evaluate<float, core::Path::active_cell>)->Name("BM_evaluate_active_cell<float>");
 
-/// The factored paths (core/fuzzy_factored.hpp): U and status only, no phi. `Vector` hands
-/// the 10 exponentials to Highway (fis_simd.hpp), else std::exp one by one.
-template <bool Vector, core::Path P> void BM_evaluate_factored(benchmark::State& state) {
-  auto fac = core::factor(core::default_system<double>());
+/// The default system with one width of each bank 2 % wider: no bank is then uniform
+/// (core::UniformBank), and the factored and batch paths take one exponential per set.
+core::FuzzySystem<double, 5, 5> uneven_system() {
+  auto sys = core::default_system<double>();
+  sys.e.width[2] *= 1.02;
+  sys.de.width[2] *= 1.02;
+  return sys;
+}
+
+/// The factored paths (core/fuzzy_factored.hpp): U and status only, no phi. `Vector` hands the
+/// exponentials to Highway (fis_simd.hpp), else std::exp one by one: 2 on the default system,
+/// whose banks are uniform, 10 on the uneven one (`Uneven`).
+
+template <bool Vector, core::Path P, bool Uneven = false> void BM_evaluate_factored(benchmark::State& state) {
+  auto fac = core::factor(Uneven ? uneven_system() : core::default_system<double>());
   auto* fac_ptr = &fac;
   benchmark::DoNotOptimize(fac_ptr);
   const auto& in = inputs<double>();
@@ -62,16 +73,18 @@ BENCHMARK(BM_evaluate_factored<true, core::Path::full_grid>)
     ->Name("BM_evaluate_factored_full_grid_simd_exp<double>");
 BENCHMARK(BM_evaluate_factored<false, core::Path::full_grid>)
     ->Name("BM_evaluate_factored_full_grid_std_exp<double>");
+BENCHMARK(BM_evaluate_factored<false, core::Path::full_grid, true>)
+    ->Name("BM_evaluate_factored_full_grid_per_set_std_exp<double>");
 BENCHMARK(BM_evaluate_factored<true, core::Path::active_cell>)
     ->Name("BM_evaluate_factored_active_cell_simd_exp<double>");
 BENCHMARK(BM_evaluate_factored<false, core::Path::active_cell>)
     ->Name("BM_evaluate_factored_active_cell_std_exp<double>");
 
-/// The batch path of `amlfc fis eval --csv`: fis::Evaluator::evaluate_batch of the default
-/// controller over the 4096 inputs at once (vectors across the points, then the scan for the
-/// points left to the scalar path). items_per_second counts points.
-void BM_evaluate_batch(benchmark::State& state) {
-  const fis::Evaluator eval(fis::to_model(core::default_system<double>(), "amlfc_default"));
+/// The batch path of `amlfc fis eval --csv`: fis::Evaluator::evaluate_batch of a system over the
+/// 4096 inputs at once (vectors across the points, then the scan for the points left to the
+/// scalar path). items_per_second counts points.
+void batch(benchmark::State& state, const core::FuzzySystem<double, 5, 5>& sys) {
+  const fis::Evaluator eval(fis::to_model(sys, "amlfc"));
   const auto& in = inputs<double>();
   std::vector<fis::Evaluation> out(kInputCount);
   for (auto _ : state) {
@@ -82,7 +95,10 @@ void BM_evaluate_batch(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kInputCount));
   state.SetLabel(fis::simd::target_name());
 }
+void BM_evaluate_batch(benchmark::State& state) { batch(state, core::default_system<double>()); }
+void BM_evaluate_batch_per_set(benchmark::State& state) { batch(state, uneven_system()); }
 BENCHMARK(BM_evaluate_batch)->Name("BM_evaluate_batch_full_grid<double>");
+BENCHMARK(BM_evaluate_batch_per_set)->Name("BM_evaluate_batch_full_grid_per_set<double>");
 
 } // namespace
 } // namespace amlfc::bench

@@ -67,7 +67,9 @@ template <std::size_t NE, std::size_t NDE> struct Evaluator::Impl::Sized final :
             e_lo,
             e_hi,
             de_lo,
-            de_hi};
+            de_hi,
+            core::uniform_bank(fac.sys.e, e_lo, e_hi), // over the file's Ranges, its clamp
+            core::uniform_bank(fac.sys.de, de_lo, de_hi)};
   }
 
   void evaluate_batch(const double* e, const double* de, std::size_t n, Evaluation* out,
@@ -76,11 +78,17 @@ template <std::size_t NE, std::size_t NDE> struct Evaluator::Impl::Sized final :
       for (std::size_t p = 0; p < n; ++p) out[p] = point(e[p], de[p], path);
       return;
     }
-    std::vector<double> u(n);
-    simd::batch_full_grid(view, e, de, n, u.data());
-    // NaN marks the points the kernel leaves to the scalar path: it gives them their status.
-    for (std::size_t p = 0; p < n; ++p)
-      out[p] = std::isnan(u[p]) ? point(e[p], de[p], path) : Evaluation{core::Status::ok, u[p]};
+    // In blocks through a buffer on the stack: no allocation, and the block stays in L1.
+    constexpr std::size_t kBlock = 512;
+    double u[kBlock];
+    for (std::size_t p0 = 0; p0 < n; p0 += kBlock) {
+      const std::size_t m = n - p0 < kBlock ? n - p0 : kBlock;
+      simd::batch_full_grid(view, e + p0, de + p0, m, u);
+      // NaN marks the points the kernel leaves to the scalar path: it gives them their status.
+      for (std::size_t k = 0; k < m; ++k)
+        out[p0 + k] =
+            std::isnan(u[k]) ? point(e[p0 + k], de[p0 + k], path) : Evaluation{core::Status::ok, u[k]};
+    }
   }
 
   /// Width v = sigma * sqrt(2) (gaussmf to eq. 2). Cell (i, j) gets W = sum of its rules' weights

@@ -5,10 +5,13 @@
 
 #include <cstddef>
 
+#include "amlfc/core/fuzzy_factored.hpp"
+
 namespace amlfc::fis::simd {
 
-/// x[k] = exp(x[k]) for k < n; fastest when n is a multiple of the vector width. Meant for x <= 0 (shifted
-/// exponents): there Highway's Exp is within 1 ulp, and 0 below -1000.
+/// x[k] = exp(x[k]) for k < n; fastest when n is a multiple of the vector width. Meant for the
+/// factored paths' exponents, x <= core::kUniformSpan: there Highway's Exp is within 1 ulp, and 0
+/// below -1000.
 void exp_in_place(double* x, std::size_t n);
 
 /// The name of the instruction set the kernels run with on this CPU ("AVX3", "AVX2", "SSE4"...).
@@ -22,6 +25,7 @@ struct BatchView {
   const double *de_mean = nullptr, *de_width = nullptr, *b = nullptr;
   const double* out = nullptr;
   double e_lo = 0, e_hi = 0, de_lo = 0, de_hi = 0;
+  core::UniformBank<double> e_uniform{}, de_uniform{}; // core::uniform_bank() of each input's sets
 };
 
 /// U on the full grid (eq. 4, factored) at n points, vectorised across the points: u[p] is the

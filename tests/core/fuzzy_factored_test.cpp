@@ -100,6 +100,66 @@ TEST(FuzzyFactored, AgreesWithTheScalarPathOnRandomSystemsAndPoints) {
   RecordProperty("worst_relative_difference", text);
 }
 
+/// A random system whose banks are uniform (evenly spaced means, one width per bank) and whose
+/// weights factor: what the two-exponential path of evaluate_factored takes.
+FuzzySystem<double, 5, 5> random_uniform(std::mt19937_64& rng) {
+  auto s = random_factored(rng);
+  std::uniform_real_distribution<double> m0(-30, 0), step(0.2, 15), ratio(0.35, 3);
+  for (auto* bank : {&s.e, &s.de}) {
+    const double first = m0(rng), d = step(rng), v = d * ratio(rng);
+    for (std::size_t k = 0; k < 5; ++k) {
+      bank->mean[k] = first + d * static_cast<double>(k);
+      bank->width[k] = v;
+    }
+  }
+  return s;
+}
+
+TEST(FuzzyFactored, UniformBanksTakeOneExponentialEachAndAgreeWithTheScalarPath) {
+  const auto def = factor(default_system<double>());
+  EXPECT_TRUE(def.e_uniform.on && def.de_uniform.on) << "the default system's banks are uniform";
+  std::mt19937_64 rng(17);
+  double worst_std = 0, worst_vec = 0;
+  int both = 0;
+  for (int n = 0; n < 300; ++n) {
+    const auto f = factor(random_uniform(rng));
+    ASSERT_TRUE(f.factored);
+    both += f.e_uniform.on && f.de_uniform.on; // narrow sets (d = D / v near 3) exceed the span
+    std::uniform_real_distribution<double> e(f.e_lo - 2, f.e_hi + 2), de(f.de_lo - 5, f.de_hi + 5);
+    for (int k = 0; k < 200; ++k) {
+      const double x = e(rng), y = de(rng);
+      expect_agrees(f, x, y, ScalarExp<double>{}, worst_std);
+      expect_agrees(f, x, y, kVectorExp, worst_vec);
+    }
+  }
+  EXPECT_GE(both, 200) << "of 300 systems took the uniform path";
+  char text[64];
+  std::snprintf(text, sizeof text, "std::exp %.3g, vector exp %.3g", worst_std, worst_vec);
+  RecordProperty("worst_relative_difference", text);
+}
+
+TEST(FuzzyFactored, ABankOffItsGridOrOfUnequalWidthsOrTooNarrowIsNotUniform) {
+  const auto s = default_system<double>();
+  const auto on = [](const GaussianBank<double, 5>& b) { return uniform_bank(b, b.mean[0], b.mean[4]).on; };
+  auto b = s.e;
+  EXPECT_TRUE(on(b));
+  b.width[2] *= 1 + 1e-12;
+  EXPECT_FALSE(on(b)) << "widths differ by 1e-12";
+  b = s.e;
+  b.mean[3] += 1e-12;
+  EXPECT_FALSE(on(b)) << "a mean is 1e-12 off the grid";
+  b = s.e;
+  b.mean[3] = std::nextafter(b.mean[3], 10.0);
+  EXPECT_TRUE(on(b)) << "within 4 eps of the grid";
+  EXPECT_FALSE(on(paper_printed_widths_system<double>().e)) << "|a_k - a_0| reaches about 2.5e5";
+  // Where the span is just met: d^2 (N - 1)^2 = 16 d^2 <= 128, i.e. v >= D / sqrt(8).
+  b = s.e;
+  for (auto& v : b.width) v = 2.5 / std::sqrt(8.0) * (1 + 1e-9);
+  EXPECT_TRUE(on(b));
+  for (auto& v : b.width) v = 2.5 / std::sqrt(8.0) * (1 - 1e-9);
+  EXPECT_FALSE(on(b));
+}
+
 TEST(FuzzyFactored, ExtremeInputsGiveTheScalarPathsStatusAndValue) {
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   const double sub = std::numeric_limits<double>::denorm_min(), tiny = std::numeric_limits<double>::min() / 8;

@@ -1,6 +1,7 @@
 // Instantiates the float controllers with the Cortex-M4F flags (see tests/CMakeLists.txt): the
 // core must compile freestanding, without exceptions, RTTI or double promotion.
 #include "amlfc/core/amlfc.hpp"
+#include "amlfc/core/fuzzy_factored.hpp"
 #include "amlfc/core/supervisor.hpp"
 #include "amlfc/core/lqr.hpp"
 
@@ -17,6 +18,11 @@ SupervisorState<float> g_supervisor{};
 
 extern "C" float amlfc_step(float e_deg, float de_dps) { return step(kAmlfc, g_state, e_deg, de_dps).u; }
 extern "C" float fuzzy_step(float e_deg, float de_dps) { return step(kFuzzy, g_fuzzy, e_deg, de_dps).u; }
+// The factored paths are the host's, but the core compiles as a whole for the target.
+extern "C" float factored_step(float e_deg, float de_dps) {
+  static const FactoredSystem<float, 5, 5> f = factor(default_system<float>());
+  return evaluate_factored(f, e_deg, de_dps).u + evaluate_factored_cell(f, e_deg, de_dps).u;
+}
 extern "C" float literal_step(float e_deg, float de_dps) {
   static AmlfcParams<float> p = [] {
     auto q = default_amlfc_params<float>();

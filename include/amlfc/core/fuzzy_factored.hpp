@@ -18,6 +18,68 @@
 
 namespace amlfc::core {
 
+/// A bank of evenly spaced sets of one width, m_k = m_0 + k D and v_k = v, the usual hand-made
+/// partition (the default system's two banks are such). With z = (x - m_0) / v and d = D / v its
+/// log memberships are a_k = -(z - k d)^2, so relative to set 0 they are
+/// E_k = exp(a_k - a_0) = rho_0 rho_1 ... rho_(k-1), with rho_0 = exp(2 d z - d^2) and
+/// rho_(k+1) = rho_k q, q = exp(-2 d^2): one exponential a point instead of one a set. The common
+/// factor exp(a_0) cancels in eq. 4. on = false: the bank takes one exponential per set.
+template <typename T> struct UniformBank {
+  bool on = false;
+  T m0 = T(0), inv_v = T(0); // [unit of the input] m_0; [1 / unit] 1 / v
+  T two_d = T(0), d2 = T(0); // [-] 2 d and d^2
+  T q = T(1);                // [-] exp(-2 d^2)
+};
+
+/// The largest |a_k - a_0| a uniform bank may reach over its clamp. The E_k then lie within
+/// e^(+-128), a product of the two banks' within e^(+-256), far from overflow and from tiny_sum,
+/// and the rounding of 2 d z (at most about 128 eps relative in E_k) stays far inside 1e-12.
+template <typename T> inline constexpr T kUniformSpan = T(128);
+
+/// The UniformBank of the n sets (mean, width) of an input clamped into [lo, hi], or on = false:
+/// on when the widths agree to 4 eps, the means lie on their even grid to 4 eps of the largest
+/// |mean|, and every |a_k - a_0| over [lo, hi] is at most kUniformSpan.
+template <typename T>
+inline UniformBank<T> uniform_bank(const T* mean, const T* width, std::size_t n, T lo, T hi) {
+  const T eps = std::numeric_limits<T>::epsilon();
+  auto abs = [](T x) { return x < T(0) ? -x : x; };
+  if (n < 2) return {};
+  const T v = width[0], step = (mean[n - 1] - mean[0]) / static_cast<T>(n - 1);
+  const T scale = abs(mean[0]) > abs(mean[n - 1]) ? abs(mean[0]) : abs(mean[n - 1]);
+  if (!(v > T(0)) || !std::isfinite(v) || !(step > T(0)) || !std::isfinite(step) || !std::isfinite(lo) ||
+      !std::isfinite(hi))
+    return {};
+  for (std::size_t k = 0; k < n; ++k) {
+    const T grid = mean[0] + static_cast<T>(k) * step;
+    if (!(abs(width[k] - v) <= T(4) * eps * v) || !(abs(mean[k] - grid) <= T(4) * eps * scale)) return {};
+  }
+  UniformBank<T> u{true, mean[0], T(1) / v, T(2) * step / v, (step / v) * (step / v), T(1)};
+  // a_k - a_0 = 2 k d z - k^2 d^2 is linear in z: its extremes are at the ends of the clamp.
+  for (const T x : {lo, hi})
+    for (std::size_t k = 0; k < n; ++k) {
+      const T kd = static_cast<T>(k);
+      if (!(abs(kd * u.two_d * ((x - u.m0) * u.inv_v) - kd * kd * u.d2) <= kUniformSpan<T>)) return {};
+    }
+  u.q = std::exp(T(-2) * u.d2);
+  return u;
+}
+
+template <typename T, std::size_t N>
+inline UniformBank<T> uniform_bank(const GaussianBank<T, N>& b, T lo, T hi) {
+  return uniform_bank(b.mean.data(), b.width.data(), N, lo, hi);
+}
+
+namespace detail {
+/// E_k of a uniform bank (see UniformBank) from rho_0 = exp(2 d z - d^2).
+template <typename T, std::size_t N> inline void uniform_memberships(const UniformBank<T>& u, T rho, T* g) {
+  g[0] = T(1);
+  for (std::size_t k = 1; k < N; ++k) {
+    g[k] = g[k - 1] * rho;
+    rho *= u.q;
+  }
+}
+} // namespace detail
+
 /// A system prepared for evaluate_factored(): the weights split into a_i b_j when they factor,
 /// and the clamp range of the inputs. Built once (factor()), read-only afterwards.
 template <typename T, std::size_t NE, std::size_t NDE> struct FactoredSystem {
@@ -28,8 +90,9 @@ template <typename T, std::size_t NE, std::size_t NDE> struct FactoredSystem {
   bool factored = false;         // false: every evaluation takes evaluate_unclamped()
   std::array<T, NE> a{};         // weight_ij = a_i b_j
   std::array<T, NDE> b{};
-  T e_lo = T(0), e_hi = T(0);   // the clamp of E, deg (Algorithm 3 step 1: the outer means)
-  T de_lo = T(0), de_hi = T(0); // the clamp of DE, deg/s
+  T e_lo = T(0), e_hi = T(0);               // the clamp of E, deg (Algorithm 3 step 1: the outer means)
+  T de_lo = T(0), de_hi = T(0);             // the clamp of DE, deg/s
+  UniformBank<T> e_uniform{}, de_uniform{}; // both on: evaluate_factored takes 2 exponentials
 };
 
 /// Splits the weights: with (i0, j0) the cell of the largest weight w0, a_i = weight_i,j0 and
@@ -38,11 +101,13 @@ template <typename T, std::size_t NE, std::size_t NDE> struct FactoredSystem {
 /// most 16 eps of the largest, far inside the 1e-12 the fast paths promise.
 /// Precondition: validate(s) == ok. The clamp is evaluate()'s (the outer means).
 template <typename T, std::size_t NE, std::size_t NDE>
-constexpr FactoredSystem<T, NE, NDE> factor(const FuzzySystem<T, NE, NDE>& s) {
+inline FactoredSystem<T, NE, NDE> factor(const FuzzySystem<T, NE, NDE>& s) {
   FactoredSystem<T, NE, NDE> f{};
   f.sys = s;
   f.e_lo = s.e.mean[0], f.e_hi = s.e.mean[NE - 1];
   f.de_lo = s.de.mean[0], f.de_hi = s.de.mean[NDE - 1];
+  f.e_uniform = uniform_bank(s.e, f.e_lo, f.e_hi);
+  f.de_uniform = uniform_bank(s.de, f.de_lo, f.de_hi);
   std::size_t i0 = 0, j0 = 0;
   for (std::size_t i = 0; i < NE; ++i)
     for (std::size_t j = 0; j < NDE; ++j)
@@ -69,9 +134,26 @@ template <typename T> struct ScalarExp {
   }
 };
 
+namespace detail {
+/// x[k] = exp(a_k - max a) of both banks (E then DE), the exponents exactly as log_memberships()
+/// and weighted_average() compute them.
+template <typename T, std::size_t NE, std::size_t NDE, typename ExpN>
+inline void per_set_exponentials(const FactoredSystem<T, NE, NDE>& f, T e, T de, T* x, ExpN& exp_n) {
+  T max_e = -std::numeric_limits<T>::infinity(), max_d = max_e;
+  for (std::size_t k = 0; k < NE; ++k) x[k] = log_membership(f.sys.e, k, e);
+  for (std::size_t k = 0; k < NDE; ++k) x[NE + k] = log_membership(f.sys.de, k, de);
+  for (std::size_t k = 0; k < NE; ++k) max_e = x[k] > max_e ? x[k] : max_e;
+  for (std::size_t k = 0; k < NDE; ++k) max_d = x[NE + k] > max_d ? x[NE + k] : max_d;
+  for (std::size_t k = 0; k < NE; ++k) x[k] -= max_e;
+  for (std::size_t k = 0; k < NDE; ++k) x[NE + k] -= max_d;
+  exp_n(x, FactoredSystem<T, NE, NDE>::kExpCount);
+}
+} // namespace detail
+
 /// U (eq. 4, full grid) at inputs clamped into the system's range, as evaluate() computes it.
-/// `exp_n(T* x, std::size_t n)` replaces x[k] by exp(x[k]) for k < n, n = kExpCount; it only ever
-/// sees values <= 0 (shifted exponents, and the zero padding) or NaN.
+/// `exp_n(T* x, std::size_t n)` replaces x[k] by exp(x[k]) for k < n: n = 2 when both banks are
+/// uniform (x <= kUniformSpan), else n = kExpCount with values <= 0 (shifted exponents, and the
+/// zero padding) or NaN.
 template <typename T, std::size_t NE, std::size_t NDE, typename ExpN = ScalarExp<T>>
 inline ControlOutput<T> evaluate_factored(const FactoredSystem<T, NE, NDE>& f, T e_deg, T de_dps,
                                           ExpN exp_n = {}) {
@@ -83,17 +165,24 @@ inline ControlOutput<T> evaluate_factored(const FactoredSystem<T, NE, NDE>& f, T
     return ControlOutput<T>{inf.u, inf.status};
   };
   if (!f.factored) return slow();
-  // Log memberships (eq. 2) exactly as log_memberships() computes them, then the shift of
-  // weighted_average(): the largest exponent of each bank becomes 0, so the strongest set is 1.
   alignas(64) T x[F::kExpCount] = {};
-  T max_e = -std::numeric_limits<T>::infinity(), max_d = max_e;
-  for (std::size_t k = 0; k < NE; ++k) x[k] = detail::log_membership(f.sys.e, k, e);
-  for (std::size_t k = 0; k < NDE; ++k) x[NE + k] = detail::log_membership(f.sys.de, k, de);
-  for (std::size_t k = 0; k < NE; ++k) max_e = x[k] > max_e ? x[k] : max_e;
-  for (std::size_t k = 0; k < NDE; ++k) max_d = x[NE + k] > max_d ? x[NE + k] : max_d;
-  for (std::size_t k = 0; k < NE; ++k) x[k] -= max_e;
-  for (std::size_t k = 0; k < NDE; ++k) x[NE + k] -= max_d;
-  exp_n(static_cast<T*>(x), F::kExpCount);
+  if (f.e_uniform.on && f.de_uniform.on) {
+    // Both banks uniform: one exponential each (UniformBank), exp_n sees n = 2.
+    const auto& ue = f.e_uniform;
+    const auto& ud = f.de_uniform;
+    x[0] = ue.two_d * ((e - ue.m0) * ue.inv_v) - ue.d2;
+    x[1] = ud.two_d * ((de - ud.m0) * ud.inv_v) - ud.d2;
+    exp_n(static_cast<T*>(x), 2);
+    T ge[NE], gd[NDE];
+    detail::uniform_memberships<T, NE>(ue, x[0], ge);
+    detail::uniform_memberships<T, NDE>(ud, x[1], gd);
+    for (std::size_t k = 0; k < NE; ++k) x[k] = ge[k];
+    for (std::size_t k = 0; k < NDE; ++k) x[NE + k] = gd[k];
+  } else {
+    // Log memberships (eq. 2) exactly as log_memberships() computes them, then the shift of
+    // weighted_average(): the largest exponent of each bank becomes 0, so the strongest set is 1.
+    detail::per_set_exponentials(f, e, de, static_cast<T*>(x), exp_n);
+  }
   // g_i = a_i A_i, h_j = b_j B_j: w_ij = g_i h_j (eq. 6 with the factored weight).
   T g[NE], h[NDE], sum_g = T(0), sum_h = T(0);
   for (std::size_t i = 0; i < NE; ++i) sum_g += g[i] = f.a[i] * x[i];
