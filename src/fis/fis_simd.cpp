@@ -92,7 +92,9 @@ HWY_INLINE V FullGrid(D d, const BatchView& s, V e_raw, V de_raw) {
   const V sum = hn::Mul(sum_g, sum_h);
   constexpr double kTiny = std::numeric_limits<double>::min() / std::numeric_limits<double>::epsilon();
   const V u = hn::Div(num, sum);
-  const M ok = hn::And(hn::And(finite, hn::Ge(sum, hn::Set(d, kTiny))), hn::IsFinite(u));
+  // S beyond the range would give a finite num / inf = 0: the scalar path takes such a point.
+  const M in_range = hn::And(hn::Ge(sum, hn::Set(d, kTiny)), hn::IsFinite(sum));
+  const M ok = hn::And(hn::And(finite, in_range), hn::IsFinite(u));
   return hn::IfThenElse(ok, u, hn::Set(d, std::numeric_limits<double>::quiet_NaN()));
 }
 

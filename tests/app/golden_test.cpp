@@ -20,24 +20,34 @@ namespace {
 
 const fs::path kGolden = fs::path(AMLFC_TEST_DATA_DIR) / "golden";
 
-/// Empty when this machine's math library is the golden files' one, else why the bytes cannot be
-/// compared. A new fingerprint goes into math_fingerprint.txt only with golden files written by
-/// the same library, in the same commit.
-std::string other_math_library() {
+/// The fingerprint the golden files were written with. A new one goes into math_fingerprint.txt
+/// only with golden files written by the same library, in the same commit.
+std::string golden_fingerprint() {
   std::string want = slurp(kGolden / "math_fingerprint.txt");
   while (!want.empty() && (want.back() == '\n' || want.back() == '\r')) want.pop_back();
+  return want;
+}
+
+/// Empty when this machine's math library is the golden files' one, else why the bytes cannot be
+/// compared.
+std::string other_math_library(const std::string& want) {
   const std::string got = amlfc::test::to_hex(amlfc::test::math_fingerprint());
   if (got == want) return "";
   return "this machine's C math library rounds otherwise than the one tests/data/golden/ was written with "
          "(fingerprint " +
          got + ", the files' " + want +
-         "; glibc takes other code on a CPU without FMA): "
-         "a run that crosses a threshold turns a last-bit difference into another result, so its bytes "
-         "are not comparable here (docs/SIMULATOR.md)";
+         "; glibc takes other code on a CPU without FMA): a run that crosses a threshold turns a "
+         "last-bit difference into another result, so its bytes are not comparable here "
+         "(docs/SIMULATOR.md)";
 }
 
+/// A missing or garbled fingerprint file fails: it must not make the byte checks stand down.
 #define SKIP_ON_ANOTHER_MATH_LIBRARY()                                                                       \
-  if (const std::string why = other_math_library(); !why.empty()) GTEST_SKIP() << why
+  const std::string want_fingerprint = golden_fingerprint();                                                 \
+  ASSERT_EQ(want_fingerprint.size(), 16u) << "tests/data/golden/math_fingerprint.txt: 16 hex digits";        \
+  ASSERT_EQ(want_fingerprint.find_first_not_of("0123456789abcdef"), std::string::npos)                       \
+      << "tests/data/golden/math_fingerprint.txt: 16 hex digits";                                            \
+  if (const std::string why = other_math_library(want_fingerprint); !why.empty()) GTEST_SKIP() << why
 
 TEST_F(Cli, CompareOfEightSeedsGivesTheGoldenBytes) {
   SKIP_ON_ANOTHER_MATH_LIBRARY();

@@ -20,11 +20,21 @@ inline std::uint64_t math_fingerprint() {
     std::memcpy(&bits, &v, sizeof v);
     h = (h ^ bits) * 1099511628211ull;
   };
-  volatile double scale = 60; // not a constant: the compiler must not fold the calls
+  volatile std::uint64_t seed = 0x5eedf00dull; // not a constant: the compiler must not fold the calls
+  std::uint64_t state = seed;
   for (int k = 0; k < 4096; ++k) {
-    // The golden-ratio sequence spreads the arguments and their mantissas over [-30, 30).
-    const double f = static_cast<double>(k) * 0.6180339887498949;
-    const double x = (f - std::floor(f)) * scale - 30, ax = std::fabs(x) + 1e-3;
+    // Each argument is made from bits (splitmix64), with no floating-point arithmetic that a
+    // compiler could contract into a multiply-add under other flags: a random mantissa, a sign
+    // and an exponent for |x| in [1/16, 32).
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    const std::uint64_t bits =
+        (z & 0x8000000000000000ull) | ((1019ull + (z >> 52) % 9) << 52) | (z & 0x000fffffffffffffull);
+    double x = 0;
+    std::memcpy(&x, &bits, sizeof x);
+    const double ax = std::fabs(x) + 1e-3;
     mix(std::exp(x));
     mix(std::expm1(x / 8));
     mix(std::log(ax));
@@ -35,7 +45,7 @@ inline std::uint64_t math_fingerprint() {
     mix(std::tan(x / 20));
     mix(std::atan(x));
     mix(std::atan2(x, 1.3));
-    mix(std::asin(x / 30.5));
+    mix(std::asin(x / 32.5));
     mix(std::hypot(x, 2.1));
     mix(std::tanh(x / 4));
     const float xf = static_cast<float>(x);

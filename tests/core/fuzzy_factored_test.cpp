@@ -115,6 +115,15 @@ FuzzySystem<double, 5, 5> random_uniform(std::mt19937_64& rng) {
   return s;
 }
 
+/// std::exp one by one, remembering how many exponentials it was asked for.
+struct CountingExp {
+  std::size_t* n_seen;
+  void operator()(double* x, std::size_t n) const {
+    *n_seen = n;
+    ScalarExp<double>{}(x, n);
+  }
+};
+
 TEST(FuzzyFactored, UniformBanksTakeOneExponentialEachAndAgreeWithTheScalarPath) {
   const auto def = factor(default_system<double>());
   EXPECT_TRUE(def.e_uniform.on && def.de_uniform.on) << "the default system's banks are uniform";
@@ -130,12 +139,57 @@ TEST(FuzzyFactored, UniformBanksTakeOneExponentialEachAndAgreeWithTheScalarPath)
       const double x = e(rng), y = de(rng);
       expect_agrees(f, x, y, ScalarExp<double>{}, worst_std);
       expect_agrees(f, x, y, kVectorExp, worst_vec);
+      std::size_t n_seen = 0;
+      evaluate_factored(f, x, y, CountingExp{&n_seen});
+      const std::size_t want =
+          f.e_uniform.on && f.de_uniform.on ? 2 : FactoredSystem<double, 5, 5>::kExpCount;
+      ASSERT_EQ(n_seen, want);
     }
   }
   EXPECT_GE(both, 200) << "of 300 systems took the uniform path";
   char text[64];
   std::snprintf(text, sizeof text, "std::exp %.3g, vector exp %.3g", worst_std, worst_vec);
   RecordProperty("worst_relative_difference", text);
+}
+
+TEST(FuzzyFactored, FloatUniformBanksKeepTheirProductsInRangeAndAgreeWithTheScalarPath) {
+  // float ends at e^88.7: a span of 30 a bank keeps S within e^(+-60). The default system's
+  // banks reach 44.4 and are refused in float; wider sets (d = 1.25, span 25) are taken. Small
+  // outputs make S and the numerator far apart in scale, the case where an S past the range
+  // would have passed as U = 0.
+  EXPECT_FALSE(factor(default_system<float>()).e_uniform.on);
+  auto s = default_system<float>();
+  for (auto& v : s.e.width) v = 2.0f;
+  for (auto& v : s.de.width) v = 8.0f;
+  for (auto& row : s.out)
+    for (auto& x : row) x *= 1e-3f;
+  const auto f = factor(s);
+  ASSERT_TRUE(f.e_uniform.on && f.de_uniform.on);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<float> e(-6, 6), de(-25, 25);
+  for (int k = 0; k < 4000; ++k) {
+    const float x = k < 4 ? (k % 2 ? 5.0f : -5.0f) : e(rng), y = k < 4 ? (k / 2 ? 20.0f : -20.0f) : de(rng);
+    const auto ref = evaluate(s, x, y);
+    const auto got = evaluate_factored(f, x, y);
+    ASSERT_EQ(got.status, ref.status) << x << " " << y;
+    EXPECT_LE(std::fabs(got.u - ref.u), 1e-5f * 1e-3f) << x << " " << y << ": " << got.u << " vs " << ref.u;
+  }
+}
+
+TEST(FuzzyFactored, AnSBeyondTheRangeFallsBackInsteadOfGivingZero) {
+  // Weights of 1e300 with the uniform banks' factors up to e^44 each: S overflows to inf while
+  // outputs of 1e-300 keep the numerator finite, and num / inf would be a wrong U = 0.
+  auto s = default_system<double>();
+  for (auto& row : s.weight)
+    for (auto& w : row) w = 1e300;
+  for (auto& row : s.out)
+    for (auto& x : row) x *= 1e-300;
+  const auto f = factor(s);
+  ASSERT_TRUE(f.factored && f.e_uniform.on && f.de_uniform.on);
+  double worst = 0;
+  for (const double e : {-5.0, -2.0, 0.5, 5.0})
+    for (const double de : {-20.0, 3.0, 20.0}) expect_agrees(f, e, de, ScalarExp<double>{}, worst);
+  EXPECT_NE(evaluate_factored(f, 5.0, 20.0).u, 0.0);
 }
 
 TEST(FuzzyFactored, ABankOffItsGridOrOfUnequalWidthsOrTooNarrowIsNotUniform) {

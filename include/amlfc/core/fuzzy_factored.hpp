@@ -31,27 +31,29 @@ template <typename T> struct UniformBank {
   T q = T(1);                // [-] exp(-2 d^2)
 };
 
-/// The largest |a_k - a_0| a uniform bank may reach over its clamp. The E_k then lie within
-/// e^(+-128), a product of the two banks' within e^(+-256), far from overflow and from tiny_sum,
-/// and the rounding of 2 d z (at most about 128 eps relative in E_k) stays far inside 1e-12.
-template <typename T> inline constexpr T kUniformSpan = T(128);
+/// The largest |a_k - a_0| a uniform bank may reach over its clamp. In double the E_k then lie
+/// within e^(+-128), a product of the two banks' within e^(+-256): far from overflow and from
+/// tiny_sum, and the rounding of 2 d z (at most about 128 eps relative in E_k) stays far inside
+/// 1e-12. In float, whose range ends at e^88.7, e^(+-30) a bank: a product within e^(+-60). Large
+/// outputs or weights can still overflow S or the numerator; the caller falls back then.
+template <typename T> inline constexpr T kUniformSpan = sizeof(T) >= 8 ? T(128) : T(30);
 
 /// The UniformBank of the n sets (mean, width) of an input clamped into [lo, hi], or on = false:
-/// on when the widths agree to 4 eps, the means lie on their even grid to 4 eps of the largest
-/// |mean|, and every |a_k - a_0| over [lo, hi] is at most kUniformSpan.
+/// on when the widths agree to 4 eps, the means lie on their even grid to 4 eps of the width
+/// (the grid stands in for the means: a mean off it by dm moves a_k by up to 2 |z - k d| dm / v),
+/// and every |a_k - a_0| over [lo, hi] is at most kUniformSpan.
 template <typename T>
 inline UniformBank<T> uniform_bank(const T* mean, const T* width, std::size_t n, T lo, T hi) {
   const T eps = std::numeric_limits<T>::epsilon();
   auto abs = [](T x) { return x < T(0) ? -x : x; };
   if (n < 2) return {};
   const T v = width[0], step = (mean[n - 1] - mean[0]) / static_cast<T>(n - 1);
-  const T scale = abs(mean[0]) > abs(mean[n - 1]) ? abs(mean[0]) : abs(mean[n - 1]);
   if (!(v > T(0)) || !std::isfinite(v) || !(step > T(0)) || !std::isfinite(step) || !std::isfinite(lo) ||
       !std::isfinite(hi))
     return {};
   for (std::size_t k = 0; k < n; ++k) {
     const T grid = mean[0] + static_cast<T>(k) * step;
-    if (!(abs(width[k] - v) <= T(4) * eps * v) || !(abs(mean[k] - grid) <= T(4) * eps * scale)) return {};
+    if (!(abs(width[k] - v) <= T(4) * eps * v) || !(abs(mean[k] - grid) <= T(4) * eps * v)) return {};
   }
   UniformBank<T> u{true, mean[0], T(1) / v, T(2) * step / v, (step / v) * (step / v), T(1)};
   // a_k - a_0 = 2 k d z - k^2 d^2 is linear in z: its extremes are at the ends of the clamp.
@@ -194,7 +196,9 @@ inline ControlOutput<T> evaluate_factored(const FactoredSystem<T, NE, NDE>& f, T
     num += g[i] * row;
   }
   const T sum = sum_g * sum_h;
-  if (!(sum >= detail::tiny_sum<T>())) return slow(); // underflow, a NaN, or the strongest cell has no rule
+  // Underflow, a NaN, the strongest cell without a rule, or S beyond the range (num / inf would
+  // pass for a finite 0).
+  if (!(sum >= detail::tiny_sum<T>()) || !(sum <= std::numeric_limits<T>::max())) return slow();
   const T u = num / sum;
   if (!std::isfinite(u)) return slow();
   return {u, Status::ok};
@@ -227,7 +231,7 @@ inline ControlOutput<T> evaluate_factored_cell(const FactoredSystem<T, NE, NDE>&
   const auto& o = f.sys.out;
   const T num = g0 * (o[r][c] * h0 + o[r][c + 1] * h1) + g1 * (o[r + 1][c] * h0 + o[r + 1][c + 1] * h1);
   const T sum = (g0 + g1) * (h0 + h1);
-  if (!(sum >= detail::tiny_sum<T>())) return slow();
+  if (!(sum >= detail::tiny_sum<T>()) || !(sum <= std::numeric_limits<T>::max())) return slow();
   const T u = num / sum;
   if (!std::isfinite(u)) return slow();
   return {u, Status::ok};

@@ -126,7 +126,7 @@ TEST(FisBatch, UniformBanksOfEverySizeTakeOneExponentialAPointAndAgree) {
   std::mt19937_64 rng(21);
   int uniform = 0;
   for (std::size_t ne = kMinSets; ne <= kMaxSets; ++ne)
-    for (std::size_t nde = kMinSets; nde <= kMaxSets; nde += 2)
+    for (std::size_t nde = kMinSets; nde <= kMaxSets; ++nde)
       for (const double pad : {0.0, 1.0}) {
         const FisModel m = uniform_model(rng, ne, nde, pad);
         const auto ue = uniform_of(m.e), ud = uniform_of(m.de);
@@ -136,7 +136,7 @@ TEST(FisBatch, UniformBanksOfEverySizeTakeOneExponentialAPointAndAgree) {
         expect_batch_matches(eval, points(rng, span, span), core::Path::full_grid, 1e-12);
       }
   // Most draws are within the span; the others take the per-set path and agree as well.
-  EXPECT_GE(uniform, 40) << "of 64 banks";
+  EXPECT_GE(uniform, 200) << "of 256 banks";
 }
 
 TEST(FisBatch, UniformBankIsTakenOnlyWhereItsConditionsHold) {
@@ -154,7 +154,8 @@ TEST(FisBatch, UniformBankIsTakenOnlyWhereItsConditionsHold) {
     for (auto& mf : in.mfs) mf.sigma = 0.02 / std::numbers::sqrt2; // the paper's printed widths
   })) << "|a_k - a_0| reaches about 1e6";
   EXPECT_FALSE(changed([](Input& in) { in.range_hi = 1e6; })) << "a Range far past the sets";
-  EXPECT_TRUE(changed([](Input& in) { in.mfs[3].center += 1e-16; })) << "within 4 ulps of the grid";
+  EXPECT_TRUE(changed([](Input& in) { in.mfs[3].center = std::nextafter(in.mfs[3].center, 10.0); }))
+      << "one ulp off the grid, within 4 eps of the width";
   // Each refusal still evaluates, by the per-set exponentials, within 1e-12 of the point path.
   FisModel m = base;
   m.e.mfs[3].center += 1e-9;
