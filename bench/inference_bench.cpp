@@ -45,7 +45,6 @@ core::FuzzySystem<double, 5, 5> uneven_system() {
 /// The factored paths (core/fuzzy_factored.hpp): U and status only, no phi. `Vector` hands the
 /// exponentials to Highway (fis_simd.hpp), else std::exp one by one: 2 on the default system,
 /// whose banks are uniform, 10 on the uneven one (`Uneven`).
-
 template <bool Vector, core::Path P, bool Uneven = false> void BM_evaluate_factored(benchmark::State& state) {
   auto fac = core::factor(Uneven ? uneven_system() : core::default_system<double>());
   auto* fac_ptr = &fac;

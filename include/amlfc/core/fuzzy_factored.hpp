@@ -29,6 +29,8 @@ template <typename T> struct UniformBank {
   T m0 = T(0), inv_v = T(0); // [unit of the input] m_0; [1 / unit] 1 / v
   T two_d = T(0), d2 = T(0); // [-] 2 d and d^2
   T q = T(1);                // [-] exp(-2 d^2)
+  /// [-] 2 d z - d^2 at x, whose exponential is rho_0.
+  T rho0_exponent(T x) const { return two_d * ((x - m0) * inv_v) - d2; }
 };
 
 /// The largest |a_k - a_0| a uniform bank may reach over its clamp. In double the E_k then lie
@@ -170,16 +172,12 @@ inline ControlOutput<T> evaluate_factored(const FactoredSystem<T, NE, NDE>& f, T
   alignas(64) T x[F::kExpCount] = {};
   if (f.e_uniform.on && f.de_uniform.on) {
     // Both banks uniform: one exponential each (UniformBank), exp_n sees n = 2.
-    const auto& ue = f.e_uniform;
-    const auto& ud = f.de_uniform;
-    x[0] = ue.two_d * ((e - ue.m0) * ue.inv_v) - ue.d2;
-    x[1] = ud.two_d * ((de - ud.m0) * ud.inv_v) - ud.d2;
+    x[0] = f.e_uniform.rho0_exponent(e);
+    x[1] = f.de_uniform.rho0_exponent(de);
     exp_n(static_cast<T*>(x), 2);
-    T ge[NE], gd[NDE];
-    detail::uniform_memberships<T, NE>(ue, x[0], ge);
-    detail::uniform_memberships<T, NDE>(ud, x[1], gd);
-    for (std::size_t k = 0; k < NE; ++k) x[k] = ge[k];
-    for (std::size_t k = 0; k < NDE; ++k) x[NE + k] = gd[k];
+    const T rho_e = x[0], rho_d = x[1]; // read before the memberships overwrite them
+    detail::uniform_memberships<T, NE>(f.e_uniform, rho_e, static_cast<T*>(x));
+    detail::uniform_memberships<T, NDE>(f.de_uniform, rho_d, static_cast<T*>(x) + NE);
   } else {
     // Log memberships (eq. 2) exactly as log_memberships() computes them, then the shift of
     // weighted_average(): the largest exponent of each bank becomes 0, so the strongest set is 1.

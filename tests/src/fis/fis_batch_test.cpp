@@ -122,7 +122,7 @@ core::UniformBank<double> uniform_of(const Input& in) {
   return core::uniform_bank(mean.data(), width.data(), mean.size(), in.range_lo, in.range_hi);
 }
 
-TEST(FisBatch, UniformBanksOfEverySizeTakeOneExponentialAPointAndAgree) {
+TEST(FisBatch, UniformModelsOfEverySizeAgreeWithThePointPath) {
   std::mt19937_64 rng(21);
   int uniform = 0;
   for (std::size_t ne = kMinSets; ne <= kMaxSets; ++ne)
