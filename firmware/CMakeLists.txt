@@ -38,9 +38,13 @@ target_compile_definitions(amlfc_fw PRIVATE AMLFC_WITHOUT_PAPER_LITERAL)
 # AMLFC_CAPPED_RATE_ONLY: the learning-rate rules other than the default capped one (the
 # plant-gain estimate's least squares; docs/CONTROLLER.md) stay on the host, like paper_literal.
 target_compile_definitions(amlfc_fw PRIVATE AMLFC_CAPPED_RATE_ONLY)
-# AMLFC_WITHOUT_ROBUST_LAW: AMLFC's robust adaptive law (core/robust_law.hpp); the link does not
-# carry its options, so the target runs the paper law, the default.
-target_compile_definitions(amlfc_fw PRIVATE AMLFC_WITHOUT_ROBUST_LAW)
+# AMLFC's robust adaptive law (core/robust_law.hpp) is compiled: the link carries the law and its
+# options (ConfigMsg), and the image runs whichever the configuration asks for.
+# AMLFC_WITHOUT_SLOPE_BOUND: but not its slope bound (slope_max > 0 is refused, bad_config, and
+# `amlfc pil` refuses it before a run). Its second inference a step, at the origin, measured on
+# balance with slope_max = 3: 7,155 instructions a whole step (max), past the 5,000 of the budget;
+# the robust law without it is 4,819.
+target_compile_definitions(amlfc_fw PRIVATE AMLFC_WITHOUT_SLOPE_BOUND)
 # The core's freestanding rules (docs/ARCHITECTURE.md), and -ffp-contract=off: GCC would otherwise fuse
 # a*b+c into the FPU's VFMA, which rounds once where the host (x86-64 without FMA) rounds twice,
 # and the float results of target and host would part for no reason but that.

@@ -114,6 +114,36 @@ TEST(Pil, BalanceForTwentySecondsMatchesTheHostFloatRun) {
               wall);
 }
 
+TEST(Pil, TheRobustLawRunsOnTheTargetWithinItsStepBudgetAndMatchesTheHostFloatRun) {
+  REQUIRE_TARGET();
+  // The robust law as it will be the default (docs/CONTROLLER.md): its leakage moves every set
+  // every step, so the target's float arithmetic is checked on all of them, not only in the
+  // dead zone's pauses.
+  auto s = sim::load_scenario("balance");
+  s.amlfc.law = core::AdaptLaw::robust;
+  s.amlfc.robust.sigma_per_s = 0.2;
+  s.amlfc.robust.rate_period_s = 0.005;
+  s.run.duration_s = 10;
+  s.run.rmse_samples = 2000;
+  PilOptions o;
+  o.qemu = options();
+  const PilResult r = run_pil(s, sim::ControllerKind::amlfc, o);
+  auto paper_law = s;
+  paper_law.amlfc.law = core::AdaptLaw::paper;
+  const sim::RunResult paper = sim::run(paper_law, sim::ControllerKind::amlfc, false);
+  EXPECT_FALSE(r.pil.metrics.fell);
+  EXPECT_EQ(r.pil.samples.size(), 2001u);
+  EXPECT_LE(r.vs_float.delta_rmse_deg, 1e-3) << "the bound of docs/FIRMWARE.md";
+  EXPECT_LE(r.vs_float.max_delta_duty, 2.0 / 255) << "at most a PWM step or two apart";
+  EXPECT_GT(std::abs(r.pil.metrics.rmse_deg - paper.metrics.rmse_deg), 1e-4)
+      << "the target ran the paper law";
+  EXPECT_LE(r.cost.max, 5000) << "the whole step's budget (docs/FIRMWARE.md)";
+  EXPECT_EQ(r.qemu_exit, 0);
+  EXPECT_EQ(r.target_stats.bad_crc + r.target_stats.bad_header + r.target_stats.lost, 0u);
+  std::printf("PIL balance 10 s, robust law: dRMSE %.3g deg, %.0f instructions per step (max %.0f)\n",
+              r.vs_float.delta_rmse_deg, r.cost.mean, r.cost.max);
+}
+
 TEST(Pil, ARideTo25KmhRunsTheCurrentDriveOnTheTargetAndMatchesTheHostFloatRun) {
   REQUIRE_TARGET();
   // docs/RIDING.md: the euc in current mode, its duty pushback watching the drive's needed duty,

@@ -66,5 +66,7 @@ TEST(Messages, EveryTypeHasOneLengthThatFitsTheLengthByte) {
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::sample)), 37);             // 2+2+1 + 8 floats
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::supervisor)), 2 + 51 * 4); // u16 + floats
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::lqg_block)), 109);
+  // version 5's 78 bytes, then the law (one byte) and the robust law's six options
+  EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::config)), 78 + 1 + 6 * 4);
   EXPECT_EQ(payload_length(0x7F), -1);
 }

@@ -51,6 +51,14 @@ inline ConfigMsg to_config(const core::ChainConfig<float>& c, const LinkSetup& l
   m.kd = c.pid.kd;
   m.u_max = c.pid.u_max;
   m.i_limit = c.pid.i_limit;
+  m.law = static_cast<std::uint8_t>(c.amlfc.law);
+  const core::RobustLawParams<float>& r = c.amlfc.robust;
+  m.sigma_per_s = r.sigma_per_s;
+  m.emod_per_deg_s = r.emod_per_deg_s;
+  m.dead_zone_deg = r.dead_zone_deg;
+  m.normalise = r.normalise;
+  m.slope_max = r.slope_max;
+  m.rate_period_s = r.rate_period_s;
   m.supervisor = c.supervisor;
   return m;
 }
@@ -68,6 +76,13 @@ inline core::ChainConfig<float> chain_config(const ConfigMsg& m) {
   c.amlfc.adj_deg = m.adj_deg;
   c.amlfc.path = (m.flags & kActiveCell) ? core::Path::active_cell : core::Path::full_grid;
   c.amlfc.paper_literal = (m.flags & kPaperLiteral) != 0;
+  c.amlfc.law = static_cast<core::AdaptLaw>(m.law); // one the build lacks: valid_params refuses it
+  c.amlfc.robust.sigma_per_s = m.sigma_per_s;       // ts_s stays: the chain sets it to control_period_s
+  c.amlfc.robust.emod_per_deg_s = m.emod_per_deg_s;
+  c.amlfc.robust.dead_zone_deg = m.dead_zone_deg;
+  c.amlfc.robust.normalise = m.normalise;
+  c.amlfc.robust.slope_max = m.slope_max;
+  c.amlfc.robust.rate_period_s = m.rate_period_s;
   c.pid = {m.kp, m.ki, m.kd, m.u_max, m.i_limit};
   c.afsmc.u_max_v = m.supply_v; // the H-bridge's supply
   c.k_out = m.k_out;
@@ -104,9 +119,12 @@ inline const char* not_carried(const core::ChainConfig<float>& want) {
     return "AMLFC's set bounds ([controller] e_*, de_*)";
   if (id == core::ControllerId::amlfc && want.amlfc.rate != got.amlfc.rate)
     return "AMLFC's rate rule ([controller] rate; the firmware runs capped only)";
-  if (id == core::ControllerId::amlfc &&
-      (want.amlfc.law != got.amlfc.law || !(want.amlfc.robust == got.amlfc.robust)))
-    return "AMLFC's adaptive law ([controller] law and its options)";
+  // The mps2 image builds without the slope bound (AMLFC_WITHOUT_SLOPE_BOUND, docs/FIRMWARE.md): its
+  // second inference a step does not fit the 5,000-instruction step. The message carries the
+  // option; the image would refuse the configuration.
+  if (id == core::ControllerId::amlfc && want.amlfc.law == core::AdaptLaw::robust &&
+      want.amlfc.robust.slope_max != 0.0f)
+    return "AMLFC's slope bound ([controller] slope_max; the firmware builds the robust law without it)";
   if (id == core::ControllerId::afsmc && !(got.afsmc == want.afsmc)) return "AFSMC's constants";
   auto used = [&](core::ChainConfig<float> c) { // what the configured controller does not use, cleared
     const core::ChainConfig<float> defaults{};

@@ -23,7 +23,8 @@ namespace amlfc::link {
 /// frame (SupervisorMsg), the samples carry speed, battery, temperature and the half footpad, the
 /// telemetry the warning, the pushback's reason and the mode.
 /// 5: the warning's hold time (SupervisorParams::warn_hold_s) ends SupervisorMsg.
-inline constexpr std::uint8_t kVersion = 5;
+/// 6: AMLFC's adaptive law and the robust law's options (core/robust_law.hpp) end ConfigMsg.
+inline constexpr std::uint8_t kVersion = 6;
 
 enum class FrameType : std::uint8_t {
   // host -> target
@@ -107,6 +108,11 @@ struct ConfigMsg {
   float tau_p_s = 0.1f, eta_m = 1, eta_v = 0.5f, beta_init = 0.02f, beta_max = 0.2f, adj_deg = 0.1f;
   // PID (the scenario's [pid] keys, or the tuned gains)
   float kp = 0.2f, ki = 0.1f, kd = 0.2f, u_max = 1, i_limit = 10;
+  // AMLFC's adaptive law (core::AdaptLaw) and the robust law's options (core::RobustLawParams,
+  // the scenario's [controller] keys; its ts_s is control_period_s, set by the chain)
+  std::uint8_t law = static_cast<std::uint8_t>(core::AdaptLaw::paper);
+  float sigma_per_s = 0, emod_per_deg_s = 0, dead_zone_deg = 0, normalise = 0, slope_max = 0,
+        rate_period_s = 0;
   // lqg: the LQG's parameters come before this frame, in lqg_block frames (link/lqg_blocks.hpp)
   // The safety supervisor's thresholds (the scenario's [supervisor] keys). Not in this frame's
   // payload (they would not fit its one-byte length): they travel in a SupervisorMsg before it,
@@ -136,6 +142,13 @@ struct ConfigMsg {
     v(s.kd);
     v(s.u_max);
     v(s.i_limit);
+    v(s.law);
+    v(s.sigma_per_s);
+    v(s.emod_per_deg_s);
+    v(s.dead_zone_deg);
+    v(s.normalise);
+    v(s.slope_max);
+    v(s.rate_period_s);
   }
 };
 
