@@ -595,6 +595,11 @@ int lisp_test() {
   lisp("(amlfc-set 'temp_motor_c 300)", "amlfc-set", sym("temp_motor_c"), lbm_enc_float(300.0f), 2);
   lisp("(amlfc-set 'footpad_v 3)", "amlfc-set", sym("footpad_v"), lbm_enc_float(3.0f), 2);
   lisp("(amlfc-get 'footpad_v)", "amlfc-get", sym("footpad_v"), 0, 1);
+  lisp("(amlfc-set 'law 'robust)", "amlfc-set", sym("law"), sym("robust"), 2);
+  lisp("(amlfc-get 'law)", "amlfc-get", sym("law"), 0, 1);
+  lisp("(amlfc-set 'law 2)", "amlfc-set", sym("law"), lbm_enc_float(2.0f), 2);
+  lisp("(amlfc-set 'sigma_per_s 101)", "amlfc-set", sym("sigma_per_s"), lbm_enc_float(101.0f), 2);
+  lisp("(amlfc-set 'sigma_per_s 0.2)", "amlfc-set", sym("sigma_per_s"), lbm_enc_float(0.2f), 2);
   return 0;
 }
 #endif

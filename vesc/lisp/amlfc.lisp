@@ -7,3 +7,7 @@
 ; Settings: the scenario files' keys, units and ranges (README.md lists every one), e.g.
 ; (amlfc-set 'pushback_duty 0.8)
 ; (amlfc-get 'pushback_duty)
+; AMLFC's robust adaptive law and its options (README.md lists their ranges), e.g.
+; (amlfc-set 'law 'robust)
+; (amlfc-set 'sigma_per_s 0.2)
+; (amlfc-set 'rate_period_s 0.005)

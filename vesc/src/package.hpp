@@ -19,11 +19,12 @@ struct Setting {
   char key[22];
   char unit[10];
   float lo, hi;
-  std::uint8_t where; // 0: link::ConfigMsg, 1: core::SupervisorParams<float>, 2: the package's own
+  std::uint8_t where; // 0: link::ConfigMsg, 1: core::SupervisorParams<float>, 2: the package's own,
+                      // 3: the ConfigMsg's law (a byte)
   std::uint16_t offset;
 };
 
-inline constexpr int kSettings = 36;
+inline constexpr int kSettings = 43;
 
 struct PackageParams {
   float footpad_v = 2.5f;  // [V] a footpad half reads above this when pressed; [0, 3.3]
@@ -49,7 +50,8 @@ struct State {
   bool tone = false;
   std::uint32_t steps = 0;
   lbm_uint_t symbol[kSettings]{};
-  char message[120]{}; // the last refusal, kept for lbm_set_error_reason (it keeps the pointer)
+  lbm_uint_t law_symbol[2]{}; // 'paper and 'robust, the values of the law setting
+  char message[120]{};        // the last refusal, kept for lbm_set_error_reason (it keeps the pointer)
 };
 
 State& state();

@@ -19,6 +19,8 @@ using S = core::SupervisorParams<float>;
   { #k, unit, lo, hi, 1, offsetof(S, k) }
 #define OWN(k, lo, hi, unit)                                                                                 \
   { #k, unit, lo, hi, 2, offsetof(PackageParams, k) }
+#define LAW(k)                                                                                               \
+  { #k, "-", 0.0f, 1.0f, 3, offsetof(C, k) }
 // Flash, plain data: every member is a number or an inline array.
 constexpr Setting kTable[kSettings] = {
     CFG(k_out, 0.01f, 100.0f, "-"),
@@ -28,6 +30,13 @@ constexpr Setting kTable[kSettings] = {
     CFG(beta_init, 1e-9f, 1e6f, "-"),
     CFG(beta_max, 1e-9f, 1e6f, "-"),
     CFG(adj_deg, 0.0f, 10.0f, "deg"),
+    LAW(law),
+    CFG(sigma_per_s, 0.0f, 100.0f, "1/s"),
+    CFG(emod_per_deg_s, 0.0f, 100.0f, "1/(deg s)"),
+    CFG(dead_zone_deg, 0.0f, 10.0f, "deg"),
+    CFG(normalise, 0.0f, 1e6f, "-"),
+    CFG(slope_max, 0.0f, 100.0f, "-"),
+    CFG(rate_period_s, 0.0f, 1.0f, "s"),
     CFG(kp, 0.0f, 100.0f, "1/deg"),
     CFG(ki, 0.0f, 100.0f, "1/(deg s)"),
     CFG(kd, 0.0f, 100.0f, "1/(deg/s)"),
@@ -61,6 +70,7 @@ constexpr Setting kTable[kSettings] = {
 #undef CFG
 #undef SUP
 #undef OWN
+#undef LAW
 
 float* field(State& s, const Setting& k) {
   unsigned char* base = k.where == 0   ? reinterpret_cast<unsigned char*>(&s.config)
@@ -162,12 +172,41 @@ lbm_value_t unknown(State& s, const char* what) {
   return refuse(s, t);
 }
 
+/// The adaptive law (a byte of the ConfigMsg, core::AdaptLaw): 'paper or 'robust, or 0 or 1;
+/// amlfc-get answers the number.
+lbm_value_t set_law(State& s, lbm_value_t v) {
+  Text t{s.message, 0, sizeof s.message};
+  int law = -1;
+  if (AMLFC_VESC(lbm_is_symbol)(v)) {
+    const lbm_uint_t id = AMLFC_VESC(lbm_dec_sym)(v);
+    for (int j = 0; j < 2; ++j)
+      if (s.law_symbol[j] == id) law = j;
+  } else if (AMLFC_VESC(lbm_is_number)(v)) {
+    const float x = AMLFC_VESC(lbm_dec_as_float)(v);
+    if (x == 0.0f || x == 1.0f) law = static_cast<int>(x);
+  }
+  if (law < 0) {
+    t.add("amlfc-set: law takes 'paper or 'robust (0 or 1); nothing changed");
+    return refuse(s, t);
+  }
+  const std::uint8_t before = s.config.law;
+  s.config.law = static_cast<std::uint8_t>(law);
+  if (apply(s) != link::AckResult::ok) {
+    s.config.law = before;
+    apply(s);
+    t.add("amlfc-set: law is refused by the controller's checks (docs/SCENARIOS.md); nothing changed");
+    return refuse(s, t);
+  }
+  return AMLFC_VESC(lbm_enc_sym)(AMLFC_VESC_WORD(lbm_enc_sym_true));
+}
+
 lbm_value_t ext_set(lbm_value_t* args, lbm_uint_t argn) {
   State& s = state();
   if (argn != 2) return unknown(s, "amlfc-set takes two arguments");
   const int i = find(s, args[0]);
   if (i < 0) return unknown(s, "amlfc-set");
   const Setting& k = kTable[i];
+  if (k.where == 3) return set_law(s, args[1]);
   Text t{s.message, 0, sizeof s.message};
   if (!AMLFC_VESC(lbm_is_number)(args[1])) {
     t.add("amlfc-set: ")
@@ -224,6 +263,7 @@ lbm_value_t ext_get(lbm_value_t* args, lbm_uint_t argn) {
   if (argn != 1) return unknown(s, "amlfc-get takes one argument");
   const int i = find(s, args[0]);
   if (i < 0) return unknown(s, "amlfc-get");
+  if (kTable[i].where == 3) return AMLFC_VESC(lbm_enc_float)(static_cast<float>(s.config.law)); // 0, 1
   return AMLFC_VESC(lbm_enc_float)(*field(s, kTable[i]));
 }
 
@@ -233,6 +273,8 @@ const Setting& setting(int i) { return kTable[i]; }
 
 void register_settings(State& s) {
   for (int i = 0; i < kSettings; ++i) AMLFC_VESC(lbm_add_symbol_const)(kTable[i].key, &s.symbol[i]);
+  AMLFC_VESC(lbm_add_symbol_const)("paper", &s.law_symbol[0]); // core::AdaptLaw's order
+  AMLFC_VESC(lbm_add_symbol_const)("robust", &s.law_symbol[1]);
   AMLFC_VESC(lbm_add_extension)(const_cast<char*>("amlfc-set"), ext_set);
   AMLFC_VESC(lbm_add_extension)(const_cast<char*>("amlfc-get"), ext_get);
 }
