@@ -36,9 +36,9 @@ template <typename T> struct RobustLawParams {
   friend constexpr bool operator==(const RobustLawParams&, const RobustLawParams&) = default;
 };
 
-/// A build may leave the robust law out: the firmware defines AMLFC_WITHOUT_ROBUST_LAW, since the
-/// link does not carry the law's options and the target runs the default law (docs/FIRMWARE.md);
-/// AdaptLaw::robust is then invalid, and the paper law's step is the one compiled.
+/// A build may leave the robust law out (AMLFC_WITHOUT_ROBUST_LAW; the firmware compiles it, the
+/// link carries its options, docs/FIRMWARE.md): AdaptLaw::robust is then invalid, and the paper
+/// law's step is the one compiled.
 #if defined(AMLFC_WITHOUT_ROBUST_LAW)
 inline constexpr bool kHasRobustLaw = false;
 #else
