@@ -39,6 +39,22 @@ TEST_F(Cli, PilWithoutQemuSaysSoAndExits2) {
   EXPECT_NE(r.err.find("not found"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, PilRefusesTheRobustLawsSlopeBoundNamingItAndExits2) {
+  // The image builds the robust law without its slope bound (docs/FIRMWARE.md): refused before
+  // QEMU starts, on either board, and the robust law without it is not.
+  for (const char* board : {"mps2", "vesc"}) {
+    const auto r = run(std::string("pil --board ") + board +
+                       " --controller amlfc --set controller.law=robust --set controller.slope_max=3 --json");
+    EXPECT_EQ(r.code, 2) << board;
+    EXPECT_NE(r.err.find("slope_max"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << board;
+  }
+  const auto ok = run("pil --controller amlfc --set controller.law=robust --set controller.sigma_per_s=0.2 "
+                      "--image /nonexistent/fw.elf");
+  EXPECT_EQ(ok.err.find("slope_max"), std::string::npos) << ok.err;
+  EXPECT_NE(ok.err.find("not found"), std::string::npos) << ok.err;
+}
+
 TEST_F(Cli, PilWritesTheCsvAndJsonOfRunPlusTheComparison) {
   if (!have_target()) GTEST_SKIP() << "qemu-system-arm or the firmware image is missing";
   const auto csv = dir_ / "pil.csv", host = dir_ / "host.csv";

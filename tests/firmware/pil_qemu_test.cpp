@@ -144,6 +144,38 @@ TEST(Pil, TheRobustLawRunsOnTheTargetWithinItsStepBudgetAndMatchesTheHostFloatRu
               r.vs_float.delta_rmse_deg, r.cost.mean, r.cost.max);
 }
 
+#ifndef AMLFC_VESC_STANDIN_IMAGE
+#define AMLFC_VESC_STANDIN_IMAGE ""
+#endif
+
+TEST(Pil, TheVescPackageRunsTheRobustLawAsTheHostFloatTwin) {
+  // The package's chain through the netduinoplus2 stand-in (docs/FIRMWARE.md): its ConfigMsg
+  // carries the law as the mps2 image's does. A short run: the stand-in is slow.
+  if (find_program("qemu-system-arm").empty() || std::string(AMLFC_VESC_STANDIN_IMAGE).empty())
+    GTEST_SKIP() << "qemu-system-arm or the VESC stand-in image is missing";
+  auto s = sim::load_scenario("balance");
+  s.amlfc.law = core::AdaptLaw::robust;
+  s.amlfc.robust.sigma_per_s = 0.2;
+  s.amlfc.robust.rate_period_s = 0.005;
+  s.run.duration_s = 2;
+  s.run.rmse_samples = 400;
+  PilOptions o;
+  o.qemu.image = AMLFC_VESC_STANDIN_IMAGE;
+  o.qemu.machine = "netduinoplus2";
+  const PilResult r = run_pil(s, sim::ControllerKind::amlfc, o);
+  auto paper_law = s;
+  paper_law.amlfc.law = core::AdaptLaw::paper;
+  const sim::RunResult paper = sim::run(paper_law, sim::ControllerKind::amlfc, false);
+  EXPECT_EQ(r.pil.samples.size(), 401u);
+  EXPECT_LE(r.vs_float.delta_rmse_deg, 1e-3) << "the bound of docs/FIRMWARE.md";
+  EXPECT_GT(std::abs(r.pil.metrics.rmse_deg - paper.metrics.rmse_deg), 1e-6)
+      << "the package ran the paper law";
+  EXPECT_EQ(r.qemu_exit, 0);
+  std::printf(
+      "VESC stand-in balance 2 s, robust law: dRMSE %.3g deg, %.0f instructions per step (max %.0f)\n",
+      r.vs_float.delta_rmse_deg, r.cost.mean, r.cost.max);
+}
+
 TEST(Pil, ARideTo25KmhRunsTheCurrentDriveOnTheTargetAndMatchesTheHostFloatRun) {
   REQUIRE_TARGET();
   // docs/RIDING.md: the euc in current mode, its duty pushback watching the drive's needed duty,

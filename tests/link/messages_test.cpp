@@ -7,6 +7,7 @@
 #include <span>
 #include <type_traits>
 
+#include "amlfc/link/config.hpp"
 #include "link/frame_support.hpp"
 
 using namespace amlfc;
@@ -56,6 +57,16 @@ TEST(Messages, TheSupervisorFrameCarriesEveryThresholdAndTheTelemetryItsState) {
   EXPECT_EQ(t2.pushback_reason, t.pushback_reason);
   EXPECT_EQ(t2.mode, t.mode);
   EXPECT_EQ(t2.mode_fault, t.mode_fault);
+}
+
+TEST(Messages, AConfigByDefaultAsksForTheCoresDefaultLawAndOptions) {
+  // The VESC package configures itself from ConfigMsg{} when no host sends one.
+  const ConfigMsg m{};
+  const core::AmlfcParams<float> p = core::default_amlfc_params<float>();
+  EXPECT_EQ(m.law, static_cast<std::uint8_t>(p.law));
+  const core::ChainConfig<float> c = chain_config(m);
+  EXPECT_EQ(c.amlfc.law, p.law);
+  EXPECT_TRUE(c.amlfc.robust == p.robust);
 }
 
 TEST(Messages, EveryTypeHasOneLengthThatFitsTheLengthByte) {

@@ -93,6 +93,11 @@ struct HelloMsg {
   }
 };
 
+namespace detail {
+/// The core's AMLFC defaults, read at compile time by ConfigMsg's initialisers.
+inline constexpr core::AmlfcParams<float> kAmlfcDefaults = core::default_amlfc_params<float>();
+} // namespace detail
+
 struct ConfigMsg {
   static constexpr FrameType type = FrameType::config;
   std::uint8_t controller = static_cast<std::uint8_t>(ControllerId::amlfc);
@@ -109,10 +114,16 @@ struct ConfigMsg {
   // PID (the scenario's [pid] keys, or the tuned gains)
   float kp = 0.2f, ki = 0.1f, kd = 0.2f, u_max = 1, i_limit = 10;
   // AMLFC's adaptive law (core::AdaptLaw) and the robust law's options (core::RobustLawParams,
-  // the scenario's [controller] keys; its ts_s is control_period_s, set by the chain)
-  std::uint8_t law = static_cast<std::uint8_t>(core::AdaptLaw::paper);
-  float sigma_per_s = 0, emod_per_deg_s = 0, dead_zone_deg = 0, normalise = 0, slope_max = 0,
-        rate_period_s = 0;
+  // the scenario's [controller] keys; its ts_s is control_period_s, set by the chain). Their
+  // defaults are the core's, so a target configured without a host (the VESC package's lisp
+  // settings) runs the core's default law.
+  std::uint8_t law = static_cast<std::uint8_t>(detail::kAmlfcDefaults.law);
+  float sigma_per_s = detail::kAmlfcDefaults.robust.sigma_per_s;
+  float emod_per_deg_s = detail::kAmlfcDefaults.robust.emod_per_deg_s;
+  float dead_zone_deg = detail::kAmlfcDefaults.robust.dead_zone_deg;
+  float normalise = detail::kAmlfcDefaults.robust.normalise;
+  float slope_max = detail::kAmlfcDefaults.robust.slope_max;
+  float rate_period_s = detail::kAmlfcDefaults.robust.rate_period_s;
   // lqg: the LQG's parameters come before this frame, in lqg_block frames (link/lqg_blocks.hpp)
   // The safety supervisor's thresholds (the scenario's [supervisor] keys). Not in this frame's
   // payload (they would not fit its one-byte length): they travel in a SupervisorMsg before it,
