@@ -7,6 +7,7 @@
 #include <span>
 #include <type_traits>
 
+#include "amlfc/link/config.hpp"
 #include "link/frame_support.hpp"
 
 using namespace amlfc;
@@ -58,6 +59,16 @@ TEST(Messages, TheSupervisorFrameCarriesEveryThresholdAndTheTelemetryItsState) {
   EXPECT_EQ(t2.mode_fault, t.mode_fault);
 }
 
+TEST(Messages, AConfigByDefaultAsksForTheCoresDefaultLawAndOptions) {
+  // The VESC package configures itself from ConfigMsg{} when no host sends one.
+  const ConfigMsg m{};
+  const core::AmlfcParams<float> p = core::default_amlfc_params<float>();
+  EXPECT_EQ(m.law, static_cast<std::uint8_t>(p.law));
+  const core::ChainConfig<float> c = chain_config(m);
+  EXPECT_EQ(c.amlfc.law, p.law);
+  EXPECT_TRUE(c.amlfc.robust == p.robust);
+}
+
 TEST(Messages, EveryTypeHasOneLengthThatFitsTheLengthByte) {
   for (int type = 0; type < 256; ++type) {
     const int n = payload_length(static_cast<std::uint8_t>(type));
@@ -66,5 +77,7 @@ TEST(Messages, EveryTypeHasOneLengthThatFitsTheLengthByte) {
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::sample)), 37);             // 2+2+1 + 8 floats
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::supervisor)), 2 + 51 * 4); // u16 + floats
   EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::lqg_block)), 109);
+  // version 5's 78 bytes, then the law (one byte) and the robust law's six options
+  EXPECT_EQ(payload_length(static_cast<std::uint8_t>(FrameType::config)), 78 + 1 + 6 * 4);
   EXPECT_EQ(payload_length(0x7F), -1);
 }

@@ -23,7 +23,8 @@ namespace amlfc::link {
 /// frame (SupervisorMsg), the samples carry speed, battery, temperature and the half footpad, the
 /// telemetry the warning, the pushback's reason and the mode.
 /// 5: the warning's hold time (SupervisorParams::warn_hold_s) ends SupervisorMsg.
-inline constexpr std::uint8_t kVersion = 5;
+/// 6: AMLFC's adaptive law and the robust law's options (core/robust_law.hpp) end ConfigMsg.
+inline constexpr std::uint8_t kVersion = 6;
 
 enum class FrameType : std::uint8_t {
   // host -> target
@@ -92,6 +93,11 @@ struct HelloMsg {
   }
 };
 
+namespace detail {
+/// The core's AMLFC defaults, read at compile time by ConfigMsg's initialisers.
+inline constexpr core::AmlfcParams<float> kAmlfcDefaults = core::default_amlfc_params<float>();
+} // namespace detail
+
 struct ConfigMsg {
   static constexpr FrameType type = FrameType::config;
   std::uint8_t controller = static_cast<std::uint8_t>(ControllerId::amlfc);
@@ -107,6 +113,17 @@ struct ConfigMsg {
   float tau_p_s = 0.1f, eta_m = 1, eta_v = 0.5f, beta_init = 0.02f, beta_max = 0.2f, adj_deg = 0.1f;
   // PID (the scenario's [pid] keys, or the tuned gains)
   float kp = 0.2f, ki = 0.1f, kd = 0.2f, u_max = 1, i_limit = 10;
+  // AMLFC's adaptive law (core::AdaptLaw) and the robust law's options (core::RobustLawParams,
+  // the scenario's [controller] keys; its ts_s is control_period_s, set by the chain). Their
+  // defaults are the core's, so a target configured without a host (the VESC package's lisp
+  // settings) runs the core's default law.
+  std::uint8_t law = static_cast<std::uint8_t>(detail::kAmlfcDefaults.law);
+  float sigma_per_s = detail::kAmlfcDefaults.robust.sigma_per_s;
+  float emod_per_deg_s = detail::kAmlfcDefaults.robust.emod_per_deg_s;
+  float dead_zone_deg = detail::kAmlfcDefaults.robust.dead_zone_deg;
+  float normalise = detail::kAmlfcDefaults.robust.normalise;
+  float slope_max = detail::kAmlfcDefaults.robust.slope_max;
+  float rate_period_s = detail::kAmlfcDefaults.robust.rate_period_s;
   // lqg: the LQG's parameters come before this frame, in lqg_block frames (link/lqg_blocks.hpp)
   // The safety supervisor's thresholds (the scenario's [supervisor] keys). Not in this frame's
   // payload (they would not fit its one-byte length): they travel in a SupervisorMsg before it,
@@ -136,6 +153,13 @@ struct ConfigMsg {
     v(s.kd);
     v(s.u_max);
     v(s.i_limit);
+    v(s.law);
+    v(s.sigma_per_s);
+    v(s.emod_per_deg_s);
+    v(s.dead_zone_deg);
+    v(s.normalise);
+    v(s.slope_max);
+    v(s.rate_period_s);
   }
 };
 
