@@ -20,7 +20,7 @@ using S = AmlfcState<double, 5, 5>;
 P robust_params() {
   P p = default_amlfc_params<double>();
   p.law = AdaptLaw::robust;
-  p.robust.ts_s = 0.005;
+  p.robust = {0, 0, 0, 0, 0, 0, 0.005}; // every option off: each test turns on the one it checks
   return p;
 }
 

@@ -19,20 +19,22 @@ enum class AdaptLaw : std::uint8_t {
 };
 
 /// The modifications of AdaptLaw::robust. Each is off at 0; ranges are those of the scenario keys.
+/// The defaults (sigma 0.2/s, rate period 5 ms, the rest off) are the measured choice of
+/// docs/CONTROLLER.md#the-ride-targets (tests/tools/ride_targets.py); the paper law ignores them.
 template <typename T> struct RobustLawParams {
-  T sigma_per_s = T(0);    // [1/s] leakage toward the initial sets, [0, 100]: bounds the drift
-                           // a steady error drives (sigma-modification)
-  T emod_per_deg_s = T(0); // [1/(deg s)] leakage sigma_e |p_e|, [0, 100]: acts only while the
-                           // error that drives the drift is there (e-modification)
-  T dead_zone_deg = T(0);  // [deg] no gradient step while |p_e| is below, [0, 10]: noise does not
-                           // adapt the sets (Algorithm 5's adj only freezes the rates)
-  T normalise = T(0);      // [-] the step is divided by 1 + normalise (|Q_m|^2 + |Q_v|^2), [0, 1e6]
-  T slope_max = T(0);      // [-] |dU/de| and |dU/dde| at the origin stay within this multiple of
-                           // the initial system's, [0, 100]; 0 off. Keeps the loop's gain margin
-  T rate_period_s = T(0);  // [s] the rates are per step of this period, [0, 1]; 0 off. At a shorter
-                           // period the step shrinks by Ts / this, so the sets move as fast per
-                           // second as at this period, not faster with every extra step
-  T ts_s = T(0.005);       // [s] control period: the leakage is per second (set by the chain)
+  T sigma_per_s = T(0.2);     // [1/s] leakage toward the initial sets, [0, 100]: bounds the drift
+                              // a steady error drives (sigma-modification)
+  T emod_per_deg_s = T(0);    // [1/(deg s)] leakage sigma_e |p_e|, [0, 100]: acts only while the
+                              // error that drives the drift is there (e-modification)
+  T dead_zone_deg = T(0);     // [deg] no gradient step while |p_e| is below, [0, 10]: noise does not
+                              // adapt the sets (Algorithm 5's adj only freezes the rates)
+  T normalise = T(0);         // [-] the step is divided by 1 + normalise (|Q_m|^2 + |Q_v|^2), [0, 1e6]
+  T slope_max = T(0);         // [-] |dU/de| and |dU/dde| at the origin stay within this multiple of
+                              // the initial system's, [0, 100]; 0 off. Keeps the loop's gain margin
+  T rate_period_s = T(0.005); // [s] the rates are per step of this period, [0, 1]; 0 off. At a shorter
+                              // period the step shrinks by Ts / this, so the sets move as fast per
+                              // second as at this period, not faster with every extra step
+  T ts_s = T(0.005);          // [s] control period: the leakage is per second (set by the chain)
   friend constexpr bool operator==(const RobustLawParams&, const RobustLawParams&) = default;
 };
 

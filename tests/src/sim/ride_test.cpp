@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "sim/runner.hpp"
 
@@ -181,6 +182,78 @@ TEST(Ride, ARoughRoadShakesThePitchAndAnotherSeedIsAnotherRoad) {
   EXPECT_EQ(rough.metrics.ride.pitch_rmse_deg,
             run(load_scenario("ride/rough_road"), ControllerKind::lqg, false)
                 .metrics.ride.pitch_rmse_deg); // the same seed, the same road
+}
+
+// The ride targets of the robust law at its defaults (docs/CONTROLLER.md#the-ride-targets; the
+// whole table is tests/tools/ride_targets.py, the long check RideTargets.DISABLED_EveryRide...).
+RunResult ride_with(const std::string& name, ControllerKind k, const std::vector<std::string>& sets) {
+  auto s = load_scenario(name);
+  for (const auto& a : sets) apply_override(s, a);
+  return run(s, k, false);
+}
+const std::vector<std::string> kRobust = {"controller.law=robust"}; // its options at their defaults
+
+TEST(RideTargets, RobustAmlfcRidesTheTwentyMinuteCommuteUnder8AOfRippleAnd90C) {
+  const auto r = ride_with("ride/commute_20min", ControllerKind::amlfc, kRobust);
+  ASSERT_FALSE(r.metrics.fell);
+  EXPECT_LE(r.metrics.current_ripple_a, 8.0);        // measured 2.4 A
+  EXPECT_LE(r.metrics.ride.peak_motor_temp_c, 90.0); // measured 54 C
+  const auto lqg = ride("ride/commute_20min", ControllerKind::lqg);
+  EXPECT_LE(r.metrics.ride.wh_per_km, 1.25 * lqg.metrics.ride.wh_per_km); // 23.6 against 23.5
+  // the paper law, on the same ride, drifts into the cycle: what the defaults are for
+  const auto paper = ride("ride/commute_20min", ControllerKind::amlfc);
+  EXPECT_GT(paper.metrics.current_ripple_a, 8.0); // measured 24.8 A
+  EXPECT_GT(paper.metrics.ride.peak_motor_temp_c, 90.0);
+}
+
+TEST(RideTargets, RobustAmlfcClimbsTheHillAt1KhzQuietlyWithTheLowestModelFreePitchRmse) {
+  std::vector<std::string> sets = kRobust;
+  sets.push_back("scenario.control_period_s=0.001");
+  const auto a = ride_with("ride/hill_10pct", ControllerKind::amlfc, sets);
+  ASSERT_FALSE(a.metrics.fell);
+  EXPECT_LE(a.metrics.current_ripple_a, 8.0); // measured 2.6 A (the paper law falls here)
+  EXPECT_LE(a.metrics.ride.peak_motor_temp_c, 90.0);
+  for (auto k : {ControllerKind::fuzzy, ControllerKind::pid_tuned, ControllerKind::afsmc}) {
+    const auto o = ride_with("ride/hill_10pct", k, sets);
+    if (!o.metrics.fell) {
+      EXPECT_LE(a.metrics.ride.pitch_rmse_deg, 1.1 * o.metrics.ride.pitch_rmse_deg) << to_string(k);
+    }
+  }
+}
+
+TEST(RideTargets, OnTheRoughRoadEveryControllerRipplesOver8AAndRobustAmlfcLessThanTheLqg) {
+  // The road's ripple: the fair bar is the LQG's, not 8 A (docs/CONTROLLER.md#the-ride-targets).
+  const auto a = ride_with("ride/rough_road", ControllerKind::amlfc, kRobust);
+  const auto lqg = ride("ride/rough_road", ControllerKind::lqg);
+  ASSERT_FALSE(a.metrics.fell);
+  EXPECT_GT(lqg.metrics.current_ripple_a, 8.0); // measured 42.5 A
+  EXPECT_GT(a.metrics.current_ripple_a, 8.0);   // measured 23.9 A
+  EXPECT_LT(a.metrics.current_ripple_a, lqg.metrics.current_ripple_a);
+  EXPECT_LE(a.metrics.ride.wh_per_km, 1.25 * lqg.metrics.ride.wh_per_km);
+}
+
+// Every ride at 200 Hz and 1 kHz against the targets: a minute or two of CPU, so not in `make
+// test`; `make ride-targets` runs it. The misses it expects are the ones docs/CONTROLLER.md names.
+TEST(RideTargets, DISABLED_EveryRideAtBothRatesMeetsTheTargetsButTheNamedMisses) {
+  for (const auto& name : list_ride_scenarios()) {
+    const bool expected_fall = name == "ride/paper_vehicle" || name == "ride/overspeed_ignoring_pushback";
+    const auto lqg = ride(name, ControllerKind::lqg);
+    for (const char* rate : {"scenario.control_period_s=0.005", "scenario.control_period_s=0.001"}) {
+      std::vector<std::string> sets = kRobust;
+      sets.push_back(rate);
+      const auto a = ride_with(name, ControllerKind::amlfc, sets);
+      if (expected_fall) {
+        EXPECT_TRUE(a.metrics.fell) << name << " " << rate << ": fixed? update docs/CONTROLLER.md";
+        continue;
+      }
+      ASSERT_FALSE(a.metrics.fell) << name << " " << rate;
+      const double ripple_bar = name == "ride/rough_road" ? lqg.metrics.current_ripple_a : 8.0;
+      EXPECT_LE(a.metrics.current_ripple_a, ripple_bar) << name << " " << rate;
+      EXPECT_LE(a.metrics.ride.peak_motor_temp_c, 90.0) << name << " " << rate;
+      const double lw = lqg.metrics.ride.wh_per_km; // negative on the descent: regenerating
+      EXPECT_LE(a.metrics.ride.wh_per_km, lw > 0 ? 1.25 * lw : lw / 1.25) << name << " " << rate;
+    }
+  }
 }
 
 } // namespace
