@@ -2,6 +2,7 @@
 #include "tune/tune.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <numeric>
 
@@ -77,7 +78,16 @@ template NelderMeadResult<2> nelder_mead<2>(const std::function<double(const std
 template NelderMeadResult<3> nelder_mead<3>(const std::function<double(const std::array<double, 3>&)>&,
                                             std::array<double, 3>, std::array<double, 3>, int, double);
 
-PidTuning tune_pid(const std::vector<std::string>& scenarios, int max_evals) {
+double pid_run_cost(const sim::Metrics& m, const PidCost& c) {
+  if (m.fell) return 100.0;
+  double cost = m.rmse_deg + c.ripple_weight_deg_per_a * std::max(0.0, m.current_ripple_a - c.ripple_free_a);
+  if (m.riding && std::isfinite(m.ride.peak_motor_temp_c)) // NaN without the thermal model: no term
+    cost += c.heat_weight_deg_per_c * std::max(0.0, m.ride.peak_motor_temp_c - c.heat_free_c);
+  return cost;
+}
+
+PidTuning tune_pid(const std::vector<std::string>& scenarios, int max_evals, const PidCost& weights,
+                   const core::PidParams<double>& start) {
   std::vector<sim::Scenario> loaded;
   for (const auto& s : scenarios) loaded.push_back(sim::load_scenario(s));
   auto gains = [](const std::array<double, 3>& x) {
@@ -91,13 +101,11 @@ PidTuning tune_pid(const std::vector<std::string>& scenarios, int max_evals) {
     double sum = 0;
     for (auto s : loaded) {
       s.pid = gains(x);
-      const auto m = sim::run(s, sim::ControllerKind::pid, false).metrics;
-      sum += m.fell ? 100.0 : m.rmse_deg;
+      sum += pid_run_cost(sim::run(s, sim::ControllerKind::pid, false).metrics, weights);
     }
     return sum / static_cast<double>(loaded.size());
   };
-  const core::PidParams<double> paper;
-  const auto r = nelder_mead<3>(cost, {paper.kp, paper.ki, paper.kd}, {0.1, 0.05, 0.1}, max_evals, 1e-5);
+  const auto r = nelder_mead<3>(cost, {start.kp, start.ki, start.kd}, {0.1, 0.05, 0.1}, max_evals, 1e-5);
   return {gains(r.x), r.f, r.evaluations};
 }
 
@@ -106,12 +114,13 @@ std::string pid_tuning_toml(const PidTuning& t, const std::vector<std::string>& 
   std::string list;
   for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
   char buf[640];
-  std::snprintf(buf, sizeof buf,
-                "# PID gains tuned for the lowest mean RMSE (eq. 23) over: %s\n"
-                "# Made by: %s\n"
-                "# Mean RMSE %.4f deg after %d evaluations (Nelder-Mead from the paper's gains).\n"
-                "[pid]\nkp = %.6g\nki = %.6g\nkd = %.6g\n",
-                list.c_str(), command.c_str(), t.mean_rmse_deg, t.evaluations, t.pid.kp, t.pid.ki, t.pid.kd);
+  std::snprintf(
+      buf, sizeof buf,
+      "# PID gains tuned for the lowest mean cost (RMSE, eq. 23, + ripple and heat terms) over: %s\n"
+      "# Made by: %s\n"
+      "# Mean cost %.4f deg after %d evaluations (Nelder-Mead from the gains of --start).\n"
+      "[pid]\nkp = %.6g\nki = %.6g\nkd = %.6g\n",
+      list.c_str(), command.c_str(), t.mean_rmse_deg, t.evaluations, t.pid.kp, t.pid.ki, t.pid.kd);
   return buf;
 }
 

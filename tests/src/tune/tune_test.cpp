@@ -53,6 +53,22 @@ TEST(PidTuning, TunedGainsBeatThePapersOnTheirScenarios) {
   EXPECT_NEAR(back.kp, t.pid.kp, 1e-5 * t.pid.kp);
 }
 
+TEST(PidTuning, ARunCostsItsRmsePlusTheWeightedRippleAndHeatAboveTheirFreeLevels) {
+  sim::Metrics m;
+  m.rmse_deg = 0.1;
+  m.current_ripple_a = 12.0;
+  m.riding = true;
+  m.ride.peak_motor_temp_c = 95.0;
+  EXPECT_EQ(pid_run_cost(m, {}), 0.1); // no weights: the RMSE alone, as before
+  const PidCost c{0.02, 5.0, 0.01, 80.0};
+  EXPECT_NEAR(pid_run_cost(m, c), 0.1 + 0.02 * 7.0 + 0.01 * 15.0, 1e-15);
+  m.current_ripple_a = 3.0; // below the free levels: nothing added
+  m.ride.peak_motor_temp_c = 60.0;
+  EXPECT_EQ(pid_run_cost(m, c), 0.1);
+  m.fell = true;
+  EXPECT_EQ(pid_run_cost(m, c), 100.0);
+}
+
 TEST(PidTuning, TheShippedTunedGainsAreBuiltInAndUsedByPidTuned) {
   const auto p = sim::tuned_pid_params();
   EXPECT_NE(p.kp, core::PidParams<double>{}.kp);
