@@ -22,7 +22,7 @@ DEB_PACKAGES := cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libcli
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build amlfc python demo test bench vesc vesc-check pil-vesc sanitize fuzz-build fuzz fuzz-merge format format-check tidy clean
+.PHONY: all deps build amlfc python demo test bench vesc vesc-check pil-vesc ride-targets sanitize fuzz-build fuzz fuzz-merge format format-check tidy clean
 
 all: build
 
@@ -69,6 +69,11 @@ vesc:
 # every paper scenario and ride under AMLFC, the LQG and PID, and the faults at speed. An hour or more.
 pil-vesc: build
 	$(BUILD)/tests/firmware_vesc_standin_test --gtest_also_run_disabled_tests --gtest_filter='VescStandin.DISABLED_*'
+
+# Every ride at 200 Hz and 1 kHz against the robust law's ride targets (docs/CONTROLLER.md#the-ride-targets):
+# a few minutes, so not in `make test`. The table itself: python3 tests/tools/ride_targets.py build/amlfc
+ride-targets: build
+	$(BUILD)/tests/src_sim_ride_test --gtest_also_run_disabled_tests --gtest_filter='RideTargets.DISABLED_*'
 
 # The package's slots against a firmware's own header: make vesc-check VESC_SRC=DIR (a checkout of
 # vedderb/bldc); without VESC_SRC it says it is skipped.
