@@ -16,7 +16,7 @@ set(LD ${CMAKE_CURRENT_SOURCE_DIR}/netduinoplus2.ld)
 # name, and the slot to leave null (the test of a firmware that lacks one), "lisp" (the lisp
 # extension's test: its calls, printed, then exit), or nothing.
 function(standin name leave_out)
-  add_executable(${name} standin.cpp package_blob.S)
+  add_executable(${name} main.cpp board.cpp os.cpp lisp.cpp slots.cpp package_blob.S)
   add_dependencies(${name} amlfc_vesc)
   set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${LD})
   set_source_files_properties(package_blob.S PROPERTIES OBJECT_DEPENDS ${PKG_BIN}
