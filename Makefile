@@ -65,10 +65,12 @@ vesc:
 	@for c in got abs ctors; do vesc/tools/check_package.sh $$c $(VESC_BUILD)/amlfc_vesc.elf || exit 1; done
 	@vesc/tools/check_package.sh size $(VESC_BUILD)/amlfc_vesc.bin
 
-# The long processor-in-the-loop set through the VESC stand-in (tests/firmware/vesc_standin_test.cpp):
-# every paper scenario and ride under AMLFC, the LQG and PID, and the faults at speed. An hour or more.
+# The whole processor-in-the-loop set through the VESC stand-in (tests/firmware/vesc_standin_test.cpp):
+# every paper scenario and ride under AMLFC, the LQG and PID, and the faults at speed, in
+# PIL_VESC_SHARDS shards side by side, a verdict per run (docs/FIRMWARE.md states its time).
+PIL_VESC_SHARDS ?= 4
 pil-vesc: build
-	$(BUILD)/tests/firmware_vesc_standin_test --gtest_also_run_disabled_tests --gtest_filter='VescStandin.DISABLED_*'
+	firmware/vesc_standin/pil_set.sh $(BUILD)/tests/firmware_vesc_standin_test $(BUILD)/pil-vesc $(PIL_VESC_SHARDS)
 
 # The package's slots against a firmware's own header: make vesc-check VESC_SRC=DIR (a checkout of
 # vedderb/bldc); without VESC_SRC it says it is skipped.

@@ -3,10 +3,14 @@
 // in flash and started at base + 4 | 1, its slots backed by the host twin over the serial link
 // (docs/FIRMWARE.md, "The VESC package"). Each run is compared with the same target code run on the
 // host in float (LocalTarget): dRMSE, falls, and the supervisor's verdict at every step.
-// The full set (every paper scenario and ride under AMLFC, the LQG and PID, the faults at speed) is
-// DISABLED_ here, for time: `make pil-vesc` runs it.
+// The whole set (every paper scenario and ride under AMLFC, the LQG and PID, the faults at speed) is
+// DISABLED_ here, for time: `make pil-vesc` runs it, in shards side by side, without -icount.
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -34,10 +38,11 @@ bool have_standin() { return !find_program("qemu-system-arm").empty() && !kImage
   if (!have_standin())                                                                                       \
   GTEST_SKIP() << "qemu-system-arm or the VESC stand-in image is missing (make deps installs the tools)"
 
-QemuOptions options(const std::string& image = kImage) {
+QemuOptions options(const std::string& image = kImage, int icount_shift = 7) {
   QemuOptions o;
   o.image = image;
   o.machine = "netduinoplus2";
+  o.icount_shift = icount_shift;
   return o;
 }
 
@@ -65,11 +70,11 @@ Side run_side(const sim::Scenario& s, sim::ControllerKind kind, Transport& t, bo
 }
 
 /// The scenario on the package in the stand-in and on the host float twin, held to each other.
-void expect_as_the_host_float_twin(const sim::Scenario& s, sim::ControllerKind kind) {
+void expect_as_the_host_float_twin(const sim::Scenario& s, sim::ControllerKind kind, int icount_shift = 7) {
   const std::string what = s.name + " under " + sim::to_string(kind);
   LocalTarget local;
   const Side host = run_side(s, kind, local, false);
-  QemuTarget q(options());
+  QemuTarget q(options(kImage, icount_shift));
   const Side pkg = run_side(s, kind, q, true);
   EXPECT_EQ(q.finish(5), 0) << what << ": the stand-in stops the package and exits 0";
   const RunDelta d = compare_runs(pkg.run, host.run);
@@ -83,9 +88,12 @@ void expect_as_the_host_float_twin(const sim::Scenario& s, sim::ControllerKind k
   EXPECT_EQ(pkg.hello.stack_bytes, 2048u);
   EXPECT_GT(pkg.stats.stack_used_bytes, 0u) << what;
   EXPECT_LT(pkg.stats.stack_used_bytes, pkg.hello.stack_bytes) << what;
-  std::printf("%s: dRMSE %.3g deg, fell %d, %zu verdicts alike, thread stack %u of %u B\n", what.c_str(),
-              d.delta_rmse_deg, pkg.run.metrics.fell ? 1 : 0, host.verdicts.size(),
-              pkg.stats.stack_used_bytes, pkg.hello.stack_bytes);
+  EXPECT_EQ(pkg.stats.timeouts, 0u) << what << ": the link watchdog switched the motor off";
+  std::printf(
+      "%s: dRMSE %.3g deg, fell %d (host %d), %zu verdicts alike, %u watchdog timeouts, thread stack %u "
+      "of %u B\n",
+      what.c_str(), d.delta_rmse_deg, pkg.run.metrics.fell ? 1 : 0, host.run.metrics.fell ? 1 : 0,
+      host.verdicts.size(), pkg.stats.timeouts, pkg.stats.stack_used_bytes, pkg.hello.stack_bytes);
 }
 
 sim::Scenario shortened(const std::string& name, double seconds) {
@@ -127,9 +135,18 @@ TEST(VescStandin, APackageWhoseFirmwareLacksASlotRefusesToStartAndNamesIt) {
   }
 }
 
-TEST(VescStandin, DISABLED_EveryPaperScenarioAndRideUnderAmlfcLqgAndPidMatchesTheHostFloatTwin) {
-  REQUIRE_STANDIN();
-  // The overspeed ride: its duty and speed warnings and pushback, step by step.
+// --- the whole set (make pil-vesc): one test per run, so that shards run side by side ------------------
+// Without -icount: these runs compare what the package computes, not what it costs, and QEMU's
+// instruction counting only slows them (the instructions are `amlfc pil --board vesc`'s run).
+namespace {
+
+struct SetRun {
+  const char* scenario;
+  sim::ControllerKind kind;
+};
+std::vector<SetRun> whole_set() {
+  // The paper's five scenarios and the rides; the overspeed ride's duty and speed warnings and
+  // pushback are held step by step like every other verdict.
   const char* names[] = {"balance",
                          "move_forward",
                          "nonzero_initial",
@@ -139,34 +156,77 @@ TEST(VescStandin, DISABLED_EveryPaperScenarioAndRideUnderAmlfcLqgAndPidMatchesTh
                          "ride/hill_10pct",
                          "ride/low_battery",
                          "ride/overspeed_ignoring_pushback"};
+  std::vector<SetRun> runs;
   for (const char* n : names)
     for (const auto kind : {sim::ControllerKind::amlfc, sim::ControllerKind::lqg, sim::ControllerKind::pid})
-      expect_as_the_host_float_twin(sim::load_scenario(n), kind);
+      runs.push_back({n, kind});
+  return runs;
+}
+void PrintTo(const SetRun& r, std::ostream* os) { *os << r.scenario << " under " << sim::to_string(r.kind); }
+std::string run_name(const ::testing::TestParamInfo<SetRun>& i) {
+  std::string n = std::string(i.param.scenario) + "_" + sim::to_string(i.param.kind);
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
 }
 
-TEST(VescStandin, DISABLED_FaultsAtSpeedEndInThePackageAsOnTheHost) {
+class VescStandinSet : public ::testing::TestWithParam<SetRun> {};
+
+TEST_P(VescStandinSet, DISABLED_MatchesTheHostFloatTwin) {
   REQUIRE_STANDIN();
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_as_the_host_float_twin(sim::load_scenario(GetParam().scenario), GetParam().kind, -1);
+  std::printf("VERDICT %s %s: %s (%.0f s)\n", GetParam().scenario, sim::to_string(GetParam().kind),
+              HasFailure() ? "DISAGREES" : "as the host float twin",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+INSTANTIATE_TEST_SUITE_P(Whole, VescStandinSet, ::testing::ValuesIn(whole_set()), run_name);
+
+std::vector<std::string> faults_at_speed() {
   std::vector<std::string> names;
   for (const auto& n : sim::list_faults())
     if (n.find("_at_speed") != std::string::npos) names.push_back(n);
-  ASSERT_FALSE(names.empty());
+  return names;
+}
+std::string fault_name(const ::testing::TestParamInfo<std::string>& i) {
+  std::string n = i.param;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
+class VescStandinFaults : public ::testing::TestWithParam<std::string> {};
+
+// As `amlfc faults --pil --board vesc NAME` runs it: the package's run against the host's own.
+TEST_P(VescStandinFaults, DISABLED_EndsInThePackageAsOnTheHost) {
+  REQUIRE_STANDIN();
+  const auto t0 = std::chrono::steady_clock::now();
   PilOptions o;
-  o.qemu = options();
+  o.qemu = options(kImage, -1);
+  const std::vector<std::string> names = {GetParam()};
   const auto target = sim::run_faults(names, sim::ControllerKind::amlfc,
                                       [&](const sim::Scenario& s, const sim::ControllerChoice& k) {
                                         return run_on_target(s, k.kind, o, true);
                                       });
   const auto host = sim::run_faults(names, sim::ControllerKind::amlfc);
-  ASSERT_EQ(target.size(), host.size());
-  for (std::size_t i = 0; i < target.size(); ++i) {
-    const auto &t = target[i], &h = host[i];
-    EXPECT_EQ(t.outcome, h.outcome) << t.name;
-    EXPECT_EQ(t.metrics.fault, h.metrics.fault) << t.name;
-    EXPECT_EQ(t.metrics.fell, h.metrics.fell) << t.name;
-    if (t.detected && h.detected) {
-      EXPECT_NEAR(t.detect_ms, h.detect_ms, 10.0) << t.name;
-    }
-    std::printf("%s: %s as on the host (%s)\n", t.name.c_str(), sim::to_string(t.outcome),
-                t.as_expected ? "as expected" : "NOT as its [expect]");
+  ASSERT_EQ(target.size(), 1u);
+  ASSERT_EQ(host.size(), 1u);
+  const auto &t = target[0], &h = host[0];
+  EXPECT_EQ(t.outcome, h.outcome) << t.name;
+  EXPECT_EQ(t.metrics.fault, h.metrics.fault) << t.name;
+  EXPECT_EQ(t.metrics.fell, h.metrics.fell) << t.name;
+  EXPECT_EQ(t.detected, h.detected) << t.name;
+  if (t.detected && h.detected) {
+    EXPECT_NEAR(t.detect_ms, h.detect_ms, 10.0) << t.name;
   }
+  std::printf("VERDICT %s: %s, detected %s in %.0f ms, motor zeroed at %.0f ms (the host: %s, %s in %.0f ms, "
+              "%.0f ms); %s; %s (%.0f s)\n",
+              t.name.c_str(), sim::to_string(t.outcome), t.detected ? "yes" : "no", t.detect_ms,
+              t.motor_zeroed_ms, sim::to_string(h.outcome), h.detected ? "yes" : "no", h.detect_ms,
+              h.motor_zeroed_ms, t.as_expected ? "as its [expect]" : "NOT as its [expect]",
+              HasFailure() ? "DISAGREES" : "as on the host",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
+INSTANTIATE_TEST_SUITE_P(AtSpeed, VescStandinFaults, ::testing::ValuesIn(faults_at_speed()), fault_name);
+
+} // namespace
