@@ -65,10 +65,12 @@ vesc:
 	@for c in got abs ctors; do vesc/tools/check_package.sh $$c $(VESC_BUILD)/amlfc_vesc.elf || exit 1; done
 	@vesc/tools/check_package.sh size $(VESC_BUILD)/amlfc_vesc.bin
 
-# The long processor-in-the-loop set through the VESC stand-in (tests/firmware/vesc_standin_test.cpp):
-# every paper scenario and ride under AMLFC, the LQG and PID, and the faults at speed. An hour or more.
+# The whole processor-in-the-loop set through the VESC stand-in (tests/firmware/vesc_standin_test.cpp):
+# every paper scenario and ride under AMLFC, the LQG and PID, and the faults at speed, in
+# PIL_VESC_SHARDS shards side by side, a verdict per run (docs/FIRMWARE.md states its time).
+PIL_VESC_SHARDS ?= 4
 pil-vesc: build
-	$(BUILD)/tests/firmware_vesc_standin_test --gtest_also_run_disabled_tests --gtest_filter='VescStandin.DISABLED_*'
+	firmware/vesc_standin/pil_set.sh $(BUILD)/tests/firmware_vesc_standin_test $(BUILD)/pil-vesc $(PIL_VESC_SHARDS)
 
 # Every ride at 200 Hz and 1 kHz against the robust law's ride targets (docs/CONTROLLER.md#the-ride-targets):
 # a few minutes, so not in `make test`. The table itself: python3 tests/tools/ride_targets.py build/amlfc
