@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """examples/quickstart.ipynb executed headless, as a reader's Jupyter runs it: without PYTHONPATH
 (the notebook finds the module in the repository's build/python), any error fails, and every cell
-that draws a figure holds it as a PNG."""
+that draws a figure holds it as a PNG, the ride log's fit and margin among them."""
 
 import json
 import os
@@ -45,7 +45,10 @@ def test_quickstart_finds_the_module_and_draws_every_figure(tmp_path):
     first = "".join("".join(o.get("text", "")) for o in code[0]["outputs"] if o.get("output_type") == "stream")
     assert str(top / "build" / "python") in first, first
     drawing = [c for c in code if "plt.show()" in "".join(c["source"])]
-    assert len(drawing) >= 4
+    assert len(drawing) >= 5
+    # The ride log's cell (docs/LOGS.md): a log fitted, its held-out replay and margin drawn.
+    assert any("amlfc.log_fit(" in "".join(c["source"]) and "amlfc.log_margin(" in "".join(c["source"])
+               for c in drawing)
     for c in drawing:
         pngs = [o for o in c["outputs"] if "image/png" in o.get("data", {})]
         assert len(pngs) >= 1, "".join(c["source"])[:200]
