@@ -114,6 +114,7 @@ void add_margin(CLI::App* group) {
   struct Opts {
     std::string vehicle, base = "ride/cruise_25kmh";
     std::vector<std::string> sets;
+    std::vector<double> socs;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
@@ -126,12 +127,18 @@ void add_margin(CLI::App* group) {
       ->required();
   cmd->add_option("--base", o->base, "The scenario the overlay is applied to")->capture_default_str();
   cmd->add_option("--set", o->sets, "Override a key after the overlay")->type_name("KEY=VALUE");
+  cmd->add_option("--soc", o->socs,
+                  "The states of charge of the table (0..1, comma-separated; amlfc log fit --json's\n"
+                  "validation.soc is the log's); default 1, 0.8, 0.5, 0.3, 0.1")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 1.0))
+      ->type_name("LIST");
   cmd->add_flag("--json", o->json, "Print the table as one JSON object");
   cmd->callback([o] {
     auto s = sim::load_scenario(o->base);
     sim::apply_overlay(s, o->vehicle);
     for (const auto& a : o->sets) sim::apply_override(s, a);
-    const auto m = ridelog::margin(s);
+    const auto m = o->socs.empty() ? ridelog::margin(s) : ridelog::margin(s, o->socs);
     std::printf("%s", o->json ? (ridelog::margin_json(m) + "\n").c_str() : ridelog::margin_text(m).c_str());
   });
 }

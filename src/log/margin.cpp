@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
@@ -81,10 +82,14 @@ double needed_duty(const sim::Scenario& s, double soc, double v_mps, double acce
 }
 
 MarginTable margin(const sim::Scenario& s) {
+  return margin(s, std::vector<double>(std::begin(kMarginSocs), std::end(kMarginSocs)));
+}
+
+MarginTable margin(const sim::Scenario& s, const std::vector<double>& socs) {
   MarginTable m;
   m.pushback_duty = s.supervisor.pushback_duty;
   m.duty_limit = s.drive.duty_limit;
-  for (double soc : kMarginSocs) {
+  for (double soc : socs) {
     for (const MarginRide& ride : margin_rides()) {
       auto f = [&](double v) { return needed_duty(s, soc, v, ride.accel_mps2, ride.grade_pct); };
       MarginRow row{soc, ride.name, 3.6 * crossing(f, m.pushback_duty, 0, 100),

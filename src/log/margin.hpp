@@ -46,7 +46,9 @@ double needed_duty(const sim::Scenario& s, double soc, double v_mps, double acce
 /// the pack's terminal voltage at that load).
 double duty_at_current(const sim::Scenario& s, double soc, double v_mps, double current_a);
 
+/// The table at kMarginSocs, or at the states of charge given (0..1), in their order.
 MarginTable margin(const sim::Scenario& s);
+MarginTable margin(const sim::Scenario& s, const std::vector<double>& socs);
 std::string margin_text(const MarginTable& m);
 std::string margin_json(const MarginTable& m);
 

@@ -63,6 +63,7 @@ Validation validate_fit(const RideLog& log, const LogSummary& summary, const Fit
   const double i0 =
       log.ch.count("current_a") && std::isfinite(log.at("current_a")[k0]) ? log.at("current_a")[k0] : 0;
   s.battery.soc_initial = soc_of(volt[k0] + s.battery.r_int_ohm * i0, s.battery.cells);
+  out.soc = s.battery.soc_initial;
   s.run.rmse_samples = 1e9;
   const sim::RunResult r = sim::run(s, controller, true);
   out.fell = r.metrics.fell;
@@ -152,7 +153,8 @@ std::string fit_json(const FitResult& f, const Validation& v) {
     j["soc_curve"].push_back({{"level_pct", s.level_pct}, {"cell_v", s.cell_v}, {"rows", s.samples}});
   j["notes"] = f.notes;
   auto& val = j["validation"];
-  val = {{"from_s", v.from_s}, {"to_s", v.to_s}, {"fell", v.fell}, {"grade", "unknown: level"}};
+  val = {
+      {"from_s", v.from_s}, {"to_s", v.to_s}, {"soc", v.soc}, {"fell", v.fell}, {"grade", "unknown: level"}};
   val["errors"] = nlohmann::ordered_json::object();
   for (const auto& e : v.errors)
     val["errors"][e.channel] = {{"rows", e.rows},

@@ -22,6 +22,7 @@ struct ChannelError {
 
 struct Validation {
   double from_s = 0, to_s = 0;
+  double soc = 0;    // the state of charge the replay starts from (the first held-out row's voltage)
   bool fell = false; // the twin fell during the replay (the errors are then up to the fall)
   std::vector<ChannelError> errors;
   // The held-out rows' times and the twin's predictions there, for the report and Python.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-/// What the report's sections share (report.cpp, adaptation.cpp, riding.cpp): the page being
+/// What the report's sections share (report.cpp, adaptation.cpp, riding.cpp, ride_log.cpp): the page being
 /// built, the controllers' colours and drawing order, table cells a test can find, tolerant JSON
 /// getters.
 
@@ -50,5 +50,9 @@ bool rides(const ReportInput& in, const std::string& scenario);
 /// The riding section: the ride table and, per ride scenario, speed, duty with the pushback and
 /// limit lines, pitch, lean, current and battery voltage over time. Nothing if no scenario rides.
 void riding(Page& page, const ReportInput& in);
+/// The ride-log section (docs/REPORT.md, "Ride log"): the fit, the held-out current, voltage and
+/// power of the twin against the log's with their errors, the duty against speed at the log's
+/// charge with the pushback and limit speeds, and the margin tables. Nothing without a log.
+void ride_log(Page& page, const ReportInput& in);
 
 } // namespace amlfc::report

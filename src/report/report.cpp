@@ -370,12 +370,14 @@ std::string render_html(const ReportInput& in) {
           std::any_of(in.scenarios.begin(), in.scenarios.end(), [&](const auto& n) { return rides(in, n); })
               ? "<a href=\"#riding\">riding</a>"
               : "") +
-      "<a href=\"#sweep\">rider sweep</a></nav></header>\n";
+      "<a href=\"#sweep\">rider sweep</a>" +
+      std::string(in.ride_log.is_object() ? "<a href=\"#log\">ride log</a>" : "") + "</nav></header>\n";
   table2(page, in, paper);
   runs(page, in);
   adaptation(page, in);
   riding(page, in);
   sweep(page, in);
+  ride_log(page, in);
   nlohmann::json decimals = nlohmann::json::object();
   for (const char* k : {"rmse_deg", "paper_rmse_deg", "settling_s", "peak_theta_deg", "final_y_error_m",
                         "rms_duty", "saturated_s", "mean_rmse_deg", "worst_rmse_deg"})
@@ -390,6 +392,7 @@ std::string render_html(const ReportInput& in) {
                                {"paper", paper},
                                {"decimals", decimals},
                                {"sweep", in.sweep},
+                               {"log", in.ride_log},
                                {"plots", page.plots}};
   page.html += "<script type=\"application/json\" id=\"data\">" + script_safe(data.dump()) +
                "</script>\n</body>\n</html>\n";

@@ -32,6 +32,7 @@ struct ReportInput {
   nlohmann::json sweep;                        // sim::rider_sweep_json, parsed; null: no sweep section
   std::string source = "simulation";           // said on the page: "simulation" or the folder read
   std::map<std::string, DutyLines> duty_lines; // by scenario; one without them draws no lines
+  nlohmann::json ride_log; // the log layer's ridelog::report_json, parsed; null: no ride-log section
 };
 
 /// From a comparison run with record = true, and the rider sweep if there is one.

@@ -362,5 +362,64 @@ TEST(Report, FromARealComparison) {
   EXPECT_EQ(data["plots"].size(), 4u + 7);
 }
 
+/// A ride log's section data as the log layer writes it: two held-out rows, a margin at 63 %
+/// charge with a limit the climb never reaches (null), a parameter without its value.
+nlohmann::json synthetic_log() {
+  return nlohmann::json::parse(R"({"file": "ride.csv", "vehicle": "the fit's vehicle",
+    "summary": {"rows": 900, "duration_s": 180.0, "distance_m": 950.0},
+    "fit": {"fitted_until_s": 126.0, "params": {
+        "battery.r_int_ohm": {"identified": true, "value": 0.14382, "sd": 0.0031, "base": 0.15,
+                              "unit": "ohm", "why": "voltage steps"},
+        "road.crr": {"identified": false, "value": null, "sd": null, "base": 0.012, "unit": "-",
+                     "why": "not told apart"}},
+      "validation": {"from_s": 126.2, "to_s": 180.0, "soc": 0.63, "fell": false,
+        "errors": {"current_a": {"rows": 269, "rms": 1.5612, "max": 6.2, "naive_rms": 3.51, "naive_max": 9.1}}}},
+    "margin": {"pushback_duty": 0.8, "duty_limit": 0.95, "rows": []},
+    "margin_at_log": {"pushback_duty": 0.8, "duty_limit": 0.95, "rows": [
+        {"soc": 0.63, "ride": "steady", "pushback_kmh": 28.25, "limit_kmh": 33.5},
+        {"soc": 0.63, "ride": "climb_10pct", "pushback_kmh": 21.0, "limit_kmh": null}]},
+    "replay": {"t_s": [126.2, 126.4], "measured": {"current_a": [5, 6], "voltage_v": [80, 79.9],
+      "power_w": [400, 479.4]}, "predicted": {"current_a": [5.5, 5.8], "voltage_v": [80.1, 80],
+      "power_w": [440.55, 464]}},
+    "duty": {"soc": 0.63, "speed_kmh": [0, 20, 40], "curves": {"steady": [0.05, 0.55, 1.1],
+      "climb_10pct": [0.2, 0.75, null]}}})");
+}
+
+TEST(Report, TheRideLogSectionShowsTheFitTheReplayAndTheMarginOfItsJson) {
+  ReportInput in = synthetic();
+  EXPECT_EQ(render_html(in).find("<section id=\"log\">"), std::string::npos); // no log, no section
+  in.ride_log = synthetic_log();
+  const std::string html = render_html(in);
+  ASSERT_NE(html.find("<section id=\"log\">"), std::string::npos);
+  EXPECT_EQ(data_block(html)["log"], in.ride_log);
+  EXPECT_NE(html.find("data-controller=\"current_a\" data-key=\"rms\">1.561</td>"), std::string::npos);
+  EXPECT_NE(html.find("data-controller=\"battery.r_int_ohm\" data-key=\"value\">0.1438</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("data-controller=\"0.6300 steady\" data-key=\"limit_kmh\">33.5</td>"),
+            std::string::npos);
+  // What the log does not give is a dash, never "nan".
+  EXPECT_NE(html.find("data-controller=\"0.6300 climb_10pct\" data-key=\"limit_kmh\">&ndash;</td>"),
+            std::string::npos);
+  EXPECT_EQ(html.substr(0, html.find("<script type=\"application/json\"")).find("nan"), std::string::npos);
+  std::size_t replay = 0;
+  const auto data = data_block(html);
+  for (const auto& p : data["plots"]) {
+    const std::string id = p["id"];
+    if (id.rfind("log-replay-", 0) == 0) {
+      ++replay;
+      EXPECT_EQ(p["series"].size(), 2u) << id;
+    }
+    if (id == "log-margin-duty") {
+      // Each ride's curve, then its pushback and limit speeds as dots at the two duties.
+      ASSERT_EQ(p["series"].size(), 4u);
+      EXPECT_EQ(p["series"][1]["name"], "steady: pushback, limit");
+      EXPECT_NEAR(p["series"][1]["x"][0].get<double>(), 28.25, 40.0 / 20000);
+      EXPECT_NEAR(p["series"][1]["y"][1].get<double>(), 0.95, 0.01);
+      EXPECT_TRUE(p["series"][2]["y"][2].is_null()); // past the pack's power: a gap
+    }
+  }
+  EXPECT_EQ(replay, 3u);
+}
+
 } // namespace
 } // namespace amlfc::report
