@@ -78,7 +78,8 @@ Lean RiderLean::step(double dt_s, const RiderSense& sense) {
     if (!std::isfinite(cap_mps_)) cap_mps_ = std::abs(sense.v_mps);
     cap_mps_ = std::max(0.0, cap_mps_ - p_.pushback_slowdown_kmh_per_s * kKmhToMps * dt_s);
   }
-  const double profile_mps = interpolate_linear(p_.speed_profile, t_s_, 0) * kKmhToMps;
+  // The rider aims at where the profile is going (preview_s ahead): the loop's lag is made up for.
+  const double profile_mps = interpolate_linear(p_.speed_profile, t_s_ + p_.preview_s, 0) * kKmhToMps;
   const double v_target = std::copysign(std::min(std::abs(profile_mps), cap_mps_), profile_mps);
   out.v_target_mps = v_target;
   const double a_d = std::clamp(p_.k_v_per_s * (v_target - sense.v_mps), -p_.brake_mps2, p_.accel_mps2);

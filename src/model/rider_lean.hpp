@@ -6,11 +6,11 @@
 /// with it the acceleration. The lean is kinematic: the reaction of the rider's own rotation on the
 /// vehicle is neglected, only the COM angle matters.
 ///
-/// Each step: v_target from the speed profile (capped for an obeying rider under pushback),
-/// a_d = clamp(k_v (v_target - v), -a_brake, a_accel), the lean psi_d that gives a_d against the road
-/// and air (steady_lean_rad), delayed by the reaction time, bounded to +-lean_max, and followed by a
-/// critically damped second-order lean (time constant lean_tau_s) whose acceleration and rate are
-/// bounded: the lean rate, which the gyro sees, never jumps.
+/// Each step: v_target from the speed profile preview_s ahead (capped for an obeying rider under
+/// pushback), a_d = clamp(k_v (v_target - v), -a_brake, a_accel), the lean psi_d that gives a_d
+/// against the road and air (steady_lean_rad), delayed by the reaction time, bounded to
+/// +-lean_max, and followed by a critically damped second-order lean (time constant lean_tau_s)
+/// whose acceleration and rate are bounded: the lean rate, which the gyro sees, never jumps.
 
 #include <array>
 #include <cstddef>
@@ -26,9 +26,10 @@ namespace amlfc::model {
 
 struct RiderLeanParams {                   // [rider], beside the sway keys
   double k_v_per_s = 0.8;                  // a_d per m/s of speed error
-  double accel_mps2 = 2.0;                 // a_accel: the hardest the rider asks to accelerate
-  double brake_mps2 = 3.0;                 // a_brake: the hardest the rider asks to brake
+  double accel_mps2 = 0.9;                 // a_accel: the hardest the rider asks to accelerate
+  double brake_mps2 = 1.5;                 // a_brake: the hardest the rider asks to brake
   double reaction_s = 0.2;                 // delay between wanting a lean and having it
+  double preview_s = 1.2;                  // the rider aims at the profile's speed this far ahead
   double lean_tau_s = 0.15;                // 1/omega_n of the critically damped lean
   double lean_rate_max_dps = 15;           // |phi'| bound
   double lean_accel_max_dps2 = 60;         // |phi''| bound
@@ -39,13 +40,21 @@ struct RiderLeanParams {                   // [rider], beside the sway keys
   std::vector<ProfilePoint> speed_profile; // (t s, km/h), piecewise linear; empty: no lean at all
 };
 
-inline constexpr std::array<Field<RiderLeanParams>, 10> kRiderLeanFields{{
+inline constexpr std::array<Field<RiderLeanParams>, 11> kRiderLeanFields{{
     {"k_v_per_s", &RiderLeanParams::k_v_per_s, 0, 10, "1/s", "speed gain of the rider k_v"},
-    // 0.5 g is about what a standing rider holds on a single wheel.
+    // Riders' logs launch at 0.77-0.79 m/s^2 from 2 to 10 km/h (speed averaged over 1 s) and stay
+    // within +-0.9 m/s^2 (5th-95th percentile) while riding (docs/LOGS.md, "The rider"): 0.9 asked
+    // launches the twin so. Up to 5 (0.5 g) is what a standing rider can hold on a single wheel.
     {"accel_mps2", &RiderLeanParams::accel_mps2, 0, 5, "m/s^2", "largest acceleration asked, a_accel"},
+    // Above the logs' -0.9 m/s^2 (5th percentile), so that a stop can be firmer than the riding.
     {"brake_mps2", &RiderLeanParams::brake_mps2, 0, 5, "m/s^2", "largest deceleration asked, a_brake"},
     // Human reaction 0.1-1 s; 0 for an ideal rider.
     {"reaction_s", &RiderLeanParams::reaction_s, 0, 2, "s", "reaction delay of the lean"},
+    // A rider knows the speed they are heading for: aiming that far ahead on the profile makes up for
+    // the lean's and the balance loop's lag (1.2 s on the euc preset), so that the twin follows a log's
+    // speed swings as closely as the rider who made them (docs/LOGS.md, "The rider"). 0: no preview.
+    {"preview_s", &RiderLeanParams::preview_s, 0, 5, "s",
+     "how far ahead on the speed profile the rider aims"},
     // A body does not jump to a lean, nor does its lean rate jump: it settles over a few tenths of
     // a second (critically damped, 63 % of a step after 2.15 tau, 0.32 s at the default).
     {"lean_tau_s", &RiderLeanParams::lean_tau_s, 0.02, 5, "s", "time constant 1/omega_n of the lean"},

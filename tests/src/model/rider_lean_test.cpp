@@ -42,7 +42,9 @@ RiderLeanParams cruise(double kmh) {
 
 TEST(RiderLean, ReactsAfterTheReactionTime) {
   const LeanPlant bare{80, 0, 9.81};
-  RiderLean rider(cruise(20), bare);
+  RiderLeanParams p = cruise(20);
+  p.accel_mps2 = 2;
+  RiderLean rider(p, bare);
   const double dt = 0.005;
   for (int k = 1; k <= 100; ++k) {
     const Lean l = rider.step(dt, {0, 0, 0});
@@ -79,17 +81,21 @@ TEST(RiderLean, BrakesHarderThanItAccelerates) {
   p.reaction_s = 0;
   p.lean_rate_max_dps = 1e2;
   RiderLean rider(p, LeanPlant{80, 0, 9.81});
-  const Lean l = rider.step(0.5, {10, 0, 0}); // 36 km/h, target 0: a_d = -8 m/s^2 clamped to -3
-  EXPECT_NEAR(l.lean_cmd_rad, std::atan(-3 / 9.81), 1e-12);
+  const Lean l = rider.step(0.5, {10, 0, 0}); // 36 km/h, target 0: a_d = -8 m/s^2 clamped to -a_brake
+  ASSERT_GT(p.brake_mps2, p.accel_mps2);      // the defaults: a stop can be firmer than the riding
+  EXPECT_NEAR(l.lean_cmd_rad, std::atan(-p.brake_mps2 / 9.81), 1e-12);
 }
 
-TEST(RiderLean, FollowsTheSpeedProfile) {
-  RiderLeanParams p;
-  p.speed_profile = {{0, 0}, {10, 36}};
-  RiderLean rider(p, LeanPlant{80, 0, 9.81});
-  Lean l;
-  for (int k = 0; k < 500; ++k) l = rider.step(0.01, {0, 0, 0});
-  EXPECT_NEAR(l.v_target_mps, 5, 1e-9); // 18 km/h at t = 5 s
+TEST(RiderLean, AimsAtTheSpeedProfilePreviewAhead) {
+  for (const double preview_s : {0.0, 1.2, 3.0}) {
+    RiderLeanParams p;
+    p.speed_profile = {{0, 0}, {10, 36}}; // 1 m/s more every second
+    p.preview_s = preview_s;
+    RiderLean rider(p, LeanPlant{80, 0, 9.81});
+    Lean l;
+    for (int k = 0; k < 500; ++k) l = rider.step(0.01, {0, 0, 0});
+    EXPECT_NEAR(l.v_target_mps, 5 + preview_s, 1e-9) << preview_s; // the profile at 5 s + preview
+  }
 }
 
 TEST(RiderLean, TheLeanIsTheCriticallyDampedStepResponse) {
@@ -117,6 +123,7 @@ TEST(RiderLean, TheLeanRateNeverJumps) {
   // the step's mean rate the plant sees.
   RiderLeanParams p = cruise(100);
   p.accel_mps2 = 5;
+  p.brake_mps2 = 3;
   RiderLean rider(p, LeanPlant{80, 0, 9.81});
   const double dt = 0.001, max_dv = p.lean_accel_max_dps2 * kDeg * dt;
   double prev_mean = 0, prev_rate = 0, largest = 0;
