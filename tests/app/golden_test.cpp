@@ -57,6 +57,15 @@ TEST_F(Cli, CompareOfEightSeedsGivesTheGoldenBytes) {
   EXPECT_EQ(r.out, slurp(kGolden / "compare_seeds8.json"));
 }
 
+// The default law is the robust one; the paper's law stays selectable by name, and Table 2 with it
+// gives the bytes it gave when it was the default (this file is the old compare_seeds8.json).
+TEST_F(Cli, CompareOfEightSeedsWithThePapersLawGivesTheBytesOfThePapersTable2) {
+  SKIP_ON_ANOTHER_MATH_LIBRARY();
+  const auto r = run("compare --seeds 8 --json --set controller.law=paper");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, slurp(kGolden / "compare_seeds8_paper_law.json"));
+}
+
 TEST_F(Cli, FaultInjectionGivesTheGoldenBytes) {
   SKIP_ON_ANOTHER_MATH_LIBRARY();
   const auto r = run("faults --json");

@@ -3,6 +3,8 @@
 // ride-log section against amlfc log fit and log margin of the same log.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 
 #include <nlohmann/json.hpp>
@@ -54,9 +56,11 @@ TEST_F(Cli, ReportFromAFolderShowsWhatCompareWroteThere) {
     ASSERT_EQ(pa["series"].size(), pb["series"].size()) << id;
     for (std::size_t k = 0; k < pa["series"].size(); ++k) {
       EXPECT_EQ(pa["series"][k]["name"], pb["series"][k]["name"]) << id;
-      EXPECT_NEAR(static_cast<double>(pa["series"][k]["y"].size()),
-                  static_cast<double>(pb["series"][k]["y"].size()), 5)
-          << id;
+      // The simplified line keeps a point where the set moved by more than its tolerance, so a
+      // set that the robust law's leakage moves all the time keeps a few more of the near ties.
+      const auto &ya = pa["series"][k]["y"], &yb = pb["series"][k]["y"];
+      const double n = static_cast<double>(ya.size());
+      EXPECT_NEAR(n, static_cast<double>(yb.size()), std::max(5.0, 0.05 * n)) << id;
     }
   }
 }

@@ -14,13 +14,29 @@ using Params = AmlfcParams<double>;
 using State = AmlfcState<double>;
 using Tel = AmlfcTelemetry<double, 5, 5>;
 
+/// The paper's law (eq. 12-13, Theorem 1's rates): what these tests check. The default law is the
+/// robust one (robust_law_test.cpp); Amlfc.TheDefaultLawIsTheRobustOne says so.
+Params paper_params() {
+  Params p = default_amlfc_params<double>();
+  p.law = AdaptLaw::paper;
+  return p;
+}
+
+TEST(Amlfc, TheDefaultLawIsTheRobustOne) {
+  const Params p = default_amlfc_params<double>();
+  EXPECT_EQ(p.law, AdaptLaw::robust);
+  EXPECT_EQ(p.robust.sigma_per_s, 0.2);
+  EXPECT_EQ(p.robust.rate_period_s, 0.005);
+  EXPECT_TRUE(valid_params(p));
+}
+
 bool invariants_hold(const Params& p, const State& st) {
   return satisfies(st.sys.e, p.e_bounds) && satisfies(st.sys.de, p.de_bounds) &&
          validate(st.sys) == Status::ok && std::isfinite(st.beta_m) && std::isfinite(st.beta_v);
 }
 
 TEST(Amlfc, DefaultParamsAreValidAndStartAtThePaperRates) {
-  const auto p = default_amlfc_params<double>();
+  const auto p = paper_params();
   ASSERT_TRUE(valid_params(p));
   const auto st = initial_state(p);
   EXPECT_EQ(st.beta_m, 0.02);
@@ -38,7 +54,7 @@ TEST(Amlfc, AnEtaWhoseHalfUnderflowsIsRefused) {
   // Found by fuzz/controller_fuzz.cpp (corpus entry regress-amlfc-eta-underflow): at p_e = 0 the
   // bound of eq. 14 is +inf, and with eta = the smallest subnormal eta / 2 rounds to 0, so the
   // rate became 0 x inf = NaN.
-  auto p = default_amlfc_params<double>();
+  auto p = paper_params();
   p.eta_m = std::numeric_limits<double>::denorm_min();
   EXPECT_FALSE(valid_params(p));
   p.eta_m = 1.0;
@@ -52,7 +68,7 @@ TEST(Amlfc, AnEtaWhoseHalfUnderflowsIsRefused) {
 }
 
 TEST(Amlfc, OutputIsTheFixedControllersBeforeAnyAdaptation) {
-  const auto p = default_amlfc_params<double>();
+  const auto p = paper_params();
   auto st = initial_state(p);
   FuzzyState fs;
   const auto fixed = step(default_fuzzy_params<double>(), fs, 1.7, -3.0);
@@ -68,7 +84,7 @@ Params unbounded(Params p) {
 }
 
 TEST(Amlfc, UpdateIsEq12And13WithTheorem1Rates) {
-  auto p = unbounded(default_amlfc_params<double>());
+  auto p = unbounded(paper_params());
   p.eta_m = 0.3;
   p.eta_v = 0.7;
   auto st = initial_state(p);
@@ -96,7 +112,7 @@ TEST(Amlfc, UpdateIsEq12And13WithTheorem1Rates) {
 }
 
 TEST(Amlfc, RatesAreCappedAtBetaMax) {
-  auto p = default_amlfc_params<double>();
+  auto p = paper_params();
   p.beta_max = 1.0;
   auto st = initial_state(p);
   Tel tel;
@@ -106,7 +122,7 @@ TEST(Amlfc, RatesAreCappedAtBetaMax) {
 }
 
 TEST(Amlfc, RatesAreKeptInsideTheAdjDeadZone) {
-  const auto p = default_amlfc_params<double>();
+  const auto p = paper_params();
   auto st = initial_state(p);
   Tel tel;
   // |p_e| = |e + tau_p de| = 0.09 < adj = 0.1: Algorithm 5 does not recompute.
@@ -122,7 +138,7 @@ TEST(Amlfc, RatesAreKeptInsideTheAdjDeadZone) {
 
 TEST(Amlfc, AnUpdateMovesUTowardReducingTheError) {
   // Descent: with dU/ds . delta s = beta p_e ||Q||^2, U at the same input rises when p_e > 0.
-  auto p = default_amlfc_params<double>();
+  auto p = paper_params();
   p.eta_m = p.eta_v = 0.05; // small steps: the first-order prediction holds
   // Floors below the initial widths: the default floors sit at them, so every narrowing step
   // would be projected and the test would see only the widening ones.
@@ -197,12 +213,10 @@ void run_random_steps(const Params& p, int steps, std::uint64_t seed) {
   EXPECT_GT(invalid, 0);
 }
 
-TEST(Amlfc, InvariantsAndEq14HoldOverAMillionRandomSteps) {
-  run_random_steps(default_amlfc_params<double>(), 1000000, 41);
-}
+TEST(Amlfc, InvariantsAndEq14HoldOverAMillionRandomSteps) { run_random_steps(paper_params(), 1000000, 41); }
 
 TEST(Amlfc, InvariantsHoldOnTheActiveCellPathAndInLiteralMode) {
-  auto p = default_amlfc_params<double>();
+  auto p = paper_params();
   p.path = Path::active_cell;
   run_random_steps(p, 200000, 42);
   p.paper_literal = true;
@@ -210,7 +224,7 @@ TEST(Amlfc, InvariantsHoldOnTheActiveCellPathAndInLiteralMode) {
 }
 
 TEST(Amlfc, NonFiniteInputGivesInvalidZeroAndLeavesTheParametersAlone) {
-  const auto p = default_amlfc_params<double>();
+  const auto p = paper_params();
   auto st = initial_state(p);
   const auto before = st.sys;
   const auto out = step(p, st, std::numeric_limits<double>::quiet_NaN(), 1.0);
@@ -222,7 +236,7 @@ TEST(Amlfc, NonFiniteInputGivesInvalidZeroAndLeavesTheParametersAlone) {
 
 TEST(Amlfc, ParameterFaultNbMeanAndWidthZeroIsAbsorbed) {
   // The parameter-uncertainty scenario: at 10 s the NB set of E and of DE get mean 0, width 0.
-  const auto p = default_amlfc_params<double>();
+  const auto p = paper_params();
   auto st = initial_state(p);
   for (int k = 0; k < 100; ++k) step(p, st, 1.0, -2.0);
   st.sys.e.mean[0] = st.sys.e.width[0] = 0.0;
@@ -246,7 +260,7 @@ TEST(Amlfc, AnInfiniteMeanIsRepairedAtTheNextStep) {
   // Found by fuzz/controller_fuzz.cpp (corpus entry regress-amlfc-infinite-mean, the last DE mean
   // set to -inf): an infinite mean was not seen as broken, and every step returned
   // non_finite_input from then on.
-  const auto p = default_amlfc_params<double>();
+  const auto p = paper_params();
   for (const double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()})
     for (std::size_t k = 0; k < 5; ++k) {
       auto st = initial_state(p);
@@ -262,7 +276,7 @@ TEST(Amlfc, AnInfiniteMeanIsRepairedAtTheNextStep) {
 
 TEST(Amlfc, ZeroErrorAppliesNoUpdate) {
   // e = 0 makes eq. 14's bound 0: no positive rate satisfies it, so nothing may change.
-  const auto p = default_amlfc_params<double>();
+  const auto p = paper_params();
   auto st = initial_state(p);
   const auto before = st.sys;
   Tel tel;
@@ -327,7 +341,7 @@ void literal_reference(Literal& L, const Grid<double, 5, 5>& t, double E, double
 }
 
 TEST(Amlfc, LiteralModeFollowsAlgorithms4And5AsPrinted) {
-  auto p = unbounded(default_amlfc_params<double>());
+  auto p = unbounded(paper_params());
   p.paper_literal = true;
   // Algorithm 5 divides by the old rate squared (its dm carry beta_m): from the paper's 0.02 the
   // first recomputed rate is ~2500 / ||q||^2 and the means cross, which the projection then

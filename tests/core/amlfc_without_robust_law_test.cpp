@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// The firmware's build of AMLFC without the robust law (AMLFC_WITHOUT_ROBUST_LAW,
-// firmware/CMakeLists.txt): law = robust is invalid, and the paper law runs as in the host's build.
+// A build of AMLFC without the robust law (AMLFC_WITHOUT_ROBUST_LAW; no build of the tree leaves it
+// out today): its default law is then the paper's, law = robust is invalid, and the paper law runs
+// as in the host's build.
 #define AMLFC_WITHOUT_ROBUST_LAW
 #include "amlfc/core/amlfc.hpp"
 
@@ -13,6 +14,7 @@ static_assert(!kHasRobustLaw);
 
 TEST(AmlfcWithoutRobustLaw, OnlyThePaperLawIsValid) {
   auto p = default_amlfc_params<float>();
+  EXPECT_EQ(p.law, AdaptLaw::paper);
   EXPECT_TRUE(valid_params(p));
   p.law = AdaptLaw::robust;
   EXPECT_FALSE(valid_params(p));

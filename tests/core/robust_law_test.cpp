@@ -17,6 +17,13 @@ namespace {
 using P = AmlfcParams<double, 5, 5>;
 using S = AmlfcState<double, 5, 5>;
 
+/// The paper's law (eq. 12-13), which the robust law is compared with; the default is the robust one.
+P paper_params() {
+  P p = default_amlfc_params<double>();
+  p.law = AdaptLaw::paper;
+  return p;
+}
+
 P robust_params() {
   P p = default_amlfc_params<double>();
   p.law = AdaptLaw::robust;
@@ -58,7 +65,7 @@ TEST(RobustLaw, EModificationLeaksInProportionToThePropagationError) {
 TEST(RobustLaw, TheDeadZoneStopsAdaptationBelowTheThreshold) {
   P p = robust_params();
   p.robust.dead_zone_deg = 0.5;
-  P paper = default_amlfc_params<double>();
+  P paper = paper_params();
   for (double e : {0.3, -0.45, 0.49}) {
     S st = initial_state(p), sp = initial_state(paper);
     AmlfcTelemetry<double, 5, 5> tel;
@@ -77,7 +84,7 @@ TEST(RobustLaw, TheDeadZoneStopsAdaptationBelowTheThreshold) {
 TEST(RobustLaw, TheNormalisedStepIsThePaperStepDividedByOnePlusNTimesTheGradientNorm) {
   P p = robust_params();
   p.robust.normalise = 0.7;
-  P paper = default_amlfc_params<double>();
+  P paper = paper_params();
   S st = initial_state(p), sp = initial_state(paper);
   const auto inf = evaluate(p.initial, 0.8, 3.0);
   const auto g = gradient(p.initial, inf);
@@ -95,7 +102,7 @@ TEST(RobustLaw, AtAShorterPeriodTheStepShrinksByTsOverTheRatePeriod) {
   P p = robust_params();
   p.robust.rate_period_s = 0.005;
   p.robust.ts_s = 0.001; // 1 kHz: a fifth of the step, five times as many steps
-  P paper = default_amlfc_params<double>();
+  P paper = paper_params();
   S st = initial_state(p), sp = initial_state(paper);
   step(p, st, 0.8, 3.0);
   step(paper, sp, 0.8, 3.0);
@@ -130,7 +137,7 @@ template <typename Fn> void drive(Fn&& f, int n) {
 TEST(RobustLaw, TheSlopeBoundHoldsAfterManyStepsByFiniteDifferencesOfU) {
   P p = robust_params();
   p.robust.slope_max = 1.1;
-  P paper = default_amlfc_params<double>();
+  P paper = paper_params();
   S st = initial_state(p), sp = initial_state(paper);
   drive(
       [&](double e, double de) {
@@ -150,7 +157,7 @@ TEST(RobustLaw, TheSlopeBoundHoldsAfterManyStepsByFiniteDifferencesOfU) {
 
 TEST(RobustLaw, WithEveryOptionOffItIsThePaperLawBitForBit) {
   P p = robust_params();
-  P paper = default_amlfc_params<double>();
+  P paper = paper_params();
   S st = initial_state(p), sp = initial_state(paper);
   bool same = true;
   drive(
@@ -165,7 +172,7 @@ TEST(RobustLaw, WithEveryOptionOffItIsThePaperLawBitForBit) {
 }
 
 TEST(RobustLaw, ThePaperLawIgnoresTheRobustOptions) {
-  P a = default_amlfc_params<double>();
+  P a = paper_params();
   P b = a;
   b.robust = {5.0, 5.0, 0.3, 2.0, 1.1, 0.01, 0.001};
   S sa = initial_state(a), sb = initial_state(b);

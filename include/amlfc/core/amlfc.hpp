@@ -46,8 +46,10 @@ template <typename T, std::size_t NE = 5, std::size_t NDE = 5> struct AmlfcParam
   bool paper_literal = false;        // Algorithms 4-5 as printed (see step_literal)
   RateRule rate = RateRule::capped;  // which bound sets the rates
   PlantGainParams<T> plant{};        // the plant-gain estimate of RateRule::plant
-  AdaptLaw law = AdaptLaw::paper;    // how the gradient moves the sets (robust_law.hpp)
-  RobustLawParams<T> robust{};       // the modifications of AdaptLaw::robust
+  // The sets' law (robust_law.hpp): the robust one where the build has it. The paper's stays
+  // selectable and drifts into a limit cycle under steady load (docs/CONTROLLER.md).
+  AdaptLaw law = kHasRobustLaw ? AdaptLaw::robust : AdaptLaw::paper;
+  RobustLawParams<T> robust{}; // the modifications of AdaptLaw::robust
   friend constexpr bool operator==(const AmlfcParams&, const AmlfcParams&) = default;
 };
 

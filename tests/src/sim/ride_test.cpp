@@ -201,8 +201,8 @@ TEST(RideTargets, RobustAmlfcRidesTheTwentyMinuteCommuteUnder8AOfRippleAnd90C) {
   const auto lqg = ride("ride/commute_20min", ControllerKind::lqg);
   EXPECT_LE(r.metrics.ride.wh_per_km, 1.25 * lqg.metrics.ride.wh_per_km); // 23.6 against 23.5
   // the paper law, on the same ride, drifts into the cycle: what the defaults are for
-  const auto paper = ride("ride/commute_20min", ControllerKind::amlfc);
-  EXPECT_GT(paper.metrics.current_ripple_a, 8.0); // measured 24.8 A
+  const auto paper = ride_with("ride/commute_20min", ControllerKind::amlfc, {"controller.law=paper"});
+  EXPECT_GT(paper.metrics.current_ripple_a, 8.0); // measured 24.7 A
   EXPECT_GT(paper.metrics.ride.peak_motor_temp_c, 90.0);
 }
 
