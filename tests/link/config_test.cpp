@@ -15,6 +15,17 @@ using namespace amlfc;
 
 namespace {
 
+/// What the target reads from a sample, as the chain's input: the codes in units, rider on.
+core::ChainInput<float> chain_input(const link::LinkSetup& l, const link::SampleMsg& sample) {
+  core::ChainInput<float> in;
+  in.theta_deg = core::to_units(l.tilt, sample.tilt_counts);
+  in.rate_dps = core::to_units(l.gyro, sample.gyro_counts);
+  in.tilt_counts = sample.tilt_counts;
+  in.gyro_counts = sample.gyro_counts;
+  in.rider_present = true;
+  return in;
+}
+
 TEST(LinkConfig, EveryScenarioAndControllerSurvivesTheTripAsItsFloatCopy) {
   for (const auto& name : sim::list_scenarios()) {
     const auto s = sim::load_scenario(name);
@@ -169,13 +180,7 @@ TEST(LinkConfig, TargetRunsTheRobustLawAsTheChainTheMessageDescribes) {
     link::TelemetryMsg t{}, tp{};
     target.step(sample, t);
     target_paper.step(sample, tp);
-    core::ChainInput<float> in;
-    in.theta_deg = core::to_units(l.tilt, sample.tilt_counts);
-    in.rate_dps = core::to_units(l.gyro, sample.gyro_counts);
-    in.tilt_counts = sample.tilt_counts;
-    in.gyro_counts = sample.gyro_counts;
-    in.rider_present = true;
-    const auto r = chain.step(in);
+    const auto r = chain.step(chain_input(l, sample));
     ASSERT_EQ(t.u, r.u.u) << k;
     ASSERT_EQ(t.e_mean[0], chain.sets()->e.mean[0]) << k;
     ASSERT_EQ(t.de_width[1], chain.sets()->de.width[1]) << k;
@@ -200,13 +205,7 @@ TEST(LinkConfig, TargetRunsTheChainTheMessageDescribes) {
   for (int k = 0; k < 50; ++k) {
     link::TelemetryMsg t{};
     target.step(sample, t);
-    core::ChainInput<float> in;
-    in.theta_deg = core::to_units(l.tilt, sample.tilt_counts);
-    in.rate_dps = core::to_units(l.gyro, sample.gyro_counts);
-    in.tilt_counts = sample.tilt_counts;
-    in.gyro_counts = sample.gyro_counts;
-    in.rider_present = true;
-    const auto r = chain.step(in);
+    const auto r = chain.step(chain_input(l, sample));
     ASSERT_EQ(t.u, r.u.u) << k;
     ASSERT_EQ(t.duty_cmd, r.safety.duty) << k;
     ASSERT_EQ(t.pwm_reg, r.pwm.reg) << k;
