@@ -22,7 +22,7 @@ DEB_PACKAGES := cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libcli
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build amlfc python demo test bench vesc vesc-check pil-vesc ride-targets sanitize fuzz-build fuzz fuzz-merge format format-check tidy clean
+.PHONY: all deps build amlfc python demo test test-slow bench vesc vesc-check pil-vesc ride-targets sanitize fuzz-build fuzz fuzz-merge format format-check tidy clean
 
 all: build
 
@@ -83,7 +83,12 @@ vesc-check:
 	@vesc/tools/vesc_check.sh $(VESC_SRC)
 
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow
+
+# The tests labelled slow (tests/CMakeLists.txt: the package built again as a subdirectory); CI
+# runs them as a step of their own after `make test`.
+test-slow: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L slow
 
 bench: deps
 	cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release -DAMLFC_BUILD_TESTS=OFF -DAMLFC_BUILD_BENCH=ON \

@@ -151,6 +151,9 @@ foreach(mode installed subdirectory)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
   set_tests_properties(package_consumer_${mode} PROPERTIES TIMEOUT 1800 PROCESSORS 2) # builds with -j 2
 endforeach()
+# Building the whole tree again as a subdirectory takes about 4 minutes of both cores: it runs in
+# `make test-slow`, a step of CI of its own, so that `make test` stays within its 20 minutes.
+set_tests_properties(package_consumer_subdirectory PROPERTIES LABELS slow)
 
 # The README's cluster recipes, read from README.md (tests/cluster): a one-node Slurm of the test's
 # own (root only) and GNU parallel, each with a shard cancelled and resumed, the merge compared with
