@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include <nlohmann/json.hpp>
 
@@ -54,8 +55,9 @@ std::string report_json(const RideLog& log, const LogSummary& summary, const Fit
   auto& r = j["replay"];
   r["t_s"] = nums(t);
   r["measured"] = {{"current_a", nums(cur)}, {"voltage_v", nums(volt)}, {"power_w", nums(pow)}};
-  r["predicted"] = {{"current_a", nums({val.current_a.begin(), val.current_a.begin() + t.size()})},
-                    {"voltage_v", nums({val.voltage_v.begin(), val.voltage_v.begin() + t.size()})},
+  const auto rows = static_cast<std::ptrdiff_t>(t.size()); // the replay's rows of the log
+  r["predicted"] = {{"current_a", nums({val.current_a.begin(), val.current_a.begin() + rows})},
+                    {"voltage_v", nums({val.voltage_v.begin(), val.voltage_v.begin() + rows})},
                     {"power_w", nums(pred_p)}};
 
   // The needed duty against speed at the replay's state of charge, up to past the limit's speed.
